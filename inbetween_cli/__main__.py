@@ -1,0 +1,5 @@
+"""``python -m inbetween_cli``."""
+
+from .cli import main
+
+main()

@@ -1,0 +1,86 @@
+"""Kochanek–Bartels (TCB) tangents as linear maps of the keys.
+
+Kochanek & Bartels, "Interpolating Splines with Local Tension, Continuity, and Bias
+Control", SIGGRAPH '84, eqs. 8-9 (their convention: continuity ``χ = -1`` gives a
+corner). For key ``k`` with chords ``Δ₋ = ρ_k - ρ_{k-1}`` and ``Δ₊ = ρ_{k+1} - ρ_k``:
+
+.. math::
+
+    D^{out}_k = \\frac{(1-τ)(1+χ)(1+β)}{2} Δ₋ + \\frac{(1-τ)(1-χ)(1-β)}{2} Δ₊
+
+    D^{in}_k = \\frac{(1-τ)(1-χ)(1+β)}{2} Δ₋ + \\frac{(1-τ)(1+χ)(1-β)}{2} Δ₊
+
+The thesis (§5.7) prints these with the continuity terms swapped relative to its own
+naming; we follow the 1984 paper (THEORY.md, correction 1). For unevenly spaced keys,
+with ``N₋ = t_k - t_{k-1}`` and ``N₊ = t_{k+1} - t_k``, the outgoing tangent is scaled by
+``2 N₊ / (N₋ + N₊)`` and the incoming one by ``2 N₋ / (N₋ + N₊)`` (the paper's step-size
+adjustment). Catmull–Rom is TCB with ``τ = χ = β = 0``.
+
+End keys have one chord only; their tangent comes from the end condition:
+
+- ``natural``: zero second derivative at the end, ``D₀ = (3 Δ - D₁)/2`` on the first
+  segment (and its mirror on the last); with two keys the segment is a straight line.
+- ``zero-velocity``: ``D = 0``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+Array = NDArray[np.float64]
+
+ENDS = ("natural", "zero-velocity")
+
+
+def tangent_maps(
+    times: Array, tension: Array, continuity: Array, bias: Array, ends: str = "natural"
+) -> tuple[Array, Array]:
+    """Outgoing and incoming tangent maps of every key.
+
+    Parameters
+    ----------
+    times : ndarray, shape (K,)
+        Strictly increasing key times.
+    tension, continuity, bias : ndarray, shape (K,)
+        Per-key ``τ, χ, β``.
+    ends : {"natural", "zero-velocity"}
+
+    Returns
+    -------
+    t_out, t_in : ndarray, shape (K, K)
+        ``t_out @ keys`` are the outgoing tangents (per unit of the following
+        segment's local time), ``t_in @ keys`` the incoming ones (per unit of the
+        preceding segment's local time).
+    """
+    k_count = times.shape[0]
+    t_out = np.zeros((k_count, k_count))
+    t_in = np.zeros((k_count, k_count))
+    if k_count < 2:
+        return t_out, t_in
+    for k in range(1, k_count - 1):
+        tau, chi, beta = tension[k], continuity[k], bias[k]
+        n_prev, n_next = times[k] - times[k - 1], times[k + 1] - times[k]
+        a_out = (1 - tau) * (1 + chi) * (1 + beta) / 2 * (2 * n_next / (n_prev + n_next))
+        b_out = (1 - tau) * (1 - chi) * (1 - beta) / 2 * (2 * n_next / (n_prev + n_next))
+        a_in = (1 - tau) * (1 - chi) * (1 + beta) / 2 * (2 * n_prev / (n_prev + n_next))
+        b_in = (1 - tau) * (1 + chi) * (1 - beta) / 2 * (2 * n_prev / (n_prev + n_next))
+        # a · (ρ_k - ρ_{k-1}) + b · (ρ_{k+1} - ρ_k)
+        t_out[k, [k - 1, k, k + 1]] = [-a_out, a_out - b_out, b_out]
+        t_in[k, [k - 1, k, k + 1]] = [-a_in, a_in - b_in, b_in]
+    if ends == "zero-velocity":
+        return t_out, t_in
+    if ends != "natural":
+        raise ValueError(f"unknown end condition {ends!r}; expected one of {ENDS}")
+    last = k_count - 1
+    chord_first = np.zeros(k_count)
+    chord_first[[0, 1]] = [-1.0, 1.0]
+    chord_last = np.zeros(k_count)
+    chord_last[[last - 1, last]] = [-1.0, 1.0]
+    if k_count == 2:
+        t_out[0] = chord_first
+        t_in[1] = chord_last
+    else:
+        t_out[0] = (3 * chord_first - t_in[1]) / 2
+        t_in[last] = (3 * chord_last - t_out[last - 1]) / 2
+    return t_out, t_in

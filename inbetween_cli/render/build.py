@@ -1,0 +1,157 @@
+"""Scene + rig → :class:`~.frame.Frame` objects, a block of frames at a time.
+
+Every curve's SVG path points are a fixed linear map ``P`` of its CVs (exact cubic
+Bézier conversion, :attr:`CurveBasis.cubic_pieces`), so for linear methods the path
+points of all frames are ``W(t) @ (P ⊗ keys)``: the map is applied to the keys once,
+and each frame is one matrix product per group of curves. Curves of degree above 3
+are flattened per frame into line segments within :data:`FLATNESS` scene units.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..geom import bezier, trajectory
+from ..scene.colors import parse_color
+from ..scene.model import Scene, Style
+from ..timeline import Rig
+from .frame import Frame, FramePath, PathStyle
+
+Array = NDArray[np.float64]
+
+#: Largest distance, in scene units (pixels), between a curve of degree > 3 and its
+#: flattened polyline: a tenth of a pixel is below what anti-aliasing shows.
+FLATNESS = 0.1
+#: Most line segments per Bézier piece when flattening.
+MAX_FLAT_STEPS = 1024
+
+
+def path_style(style: Style) -> PathStyle:
+    """Resolve colours of a :class:`Style`."""
+    stroke = parse_color(style.stroke) if style.stroke is not None else None
+    fill = parse_color(style.fill) if style.fill is not None else None
+    if style.width == 0:
+        stroke = None
+    return PathStyle(stroke, float(style.width), fill)
+
+
+def flatten(pieces: Array, tolerance: float = FLATNESS) -> Array:
+    """Flatten Bézier pieces into a polyline within ``tolerance``.
+
+    A chord of a parameter interval of length ``h`` deviates from a ``C²`` curve by at
+    most ``h² max|C''| / 8``; for a degree-``d`` Bézier ``max|C''| <= d (d-1)
+    max|Δ²b|`` (convex hull of the second-difference polygon). All pieces use the
+    largest step count ``N = ceil(sqrt(d (d-1) max|Δ²b| / (8 tol)))``.
+
+    Parameters
+    ----------
+    pieces : ndarray, shape (S, d + 1, 2)
+
+    Returns
+    -------
+    ndarray, shape (S N + 1, 2)
+    """
+    segs, d1, _ = pieces.shape
+    d = d1 - 1
+    second = np.diff(pieces, n=2, axis=1)
+    bound = d * (d - 1) * float(np.max(np.linalg.norm(second, axis=2))) if d > 1 else 0.0
+    steps = int(np.clip(np.ceil(np.sqrt(bound / (8 * tolerance))), 1, MAX_FLAT_STEPS))
+    s = np.linspace(0.0, 1.0, steps + 1)[:-1]
+    rows = bezier.bernstein(d, s)  # (N, d+1)
+    body = np.einsum("nd,sdk->snk", rows, pieces).reshape(segs * steps, 2)
+    return np.concatenate([body, pieces[-1, -1][None]], axis=0)
+
+
+@dataclass(frozen=True)
+class _CurvePlan:
+    name: str
+    kind: str  # "cubic" | "line" | "flat"
+    matrix: Array  # path rows (or Bézier pieces for "flat") × CVs
+    closed: bool
+    style: PathStyle
+    rows: int
+
+
+class FrameBuilder:
+    """Builds frames of one scene.
+
+    Parameters
+    ----------
+    scene : Scene
+    rig : Rig
+        The compiled scene.
+    flatness : float
+        Flattening tolerance for curves of degree above 3.
+    """
+
+    def __init__(self, scene: Scene, rig: Rig, flatness: float = FLATNESS) -> None:
+        self.scene = scene
+        self.rig = rig
+        self.flatness = flatness
+        canvas = scene.canvas
+        self.background = parse_color(canvas.background) if canvas.background is not None else None
+        self.plans: dict[str, _CurvePlan] = {}
+        for name, curve in rig.curves.items():
+            basis = curve.basis
+            cubic = basis.cubic_pieces
+            if basis.degree == 1:
+                kind, matrix = "line", _line_rows(basis.bezier_pieces, basis.segments, basis.count)
+            elif cubic is not None:
+                kind, matrix = "cubic", cubic
+            else:
+                kind, matrix = "flat", basis.bezier_pieces
+            self.plans[name] = _CurvePlan(
+                name, kind, matrix, basis.closed, path_style(curve.source.style), matrix.shape[0]
+            )
+        # for linear tracks, apply each path map to the keys once: points = W @ mapped
+        self._mapped: list[tuple[trajectory.Track, tuple[str, ...], Array, tuple[int, ...]]] = []
+        for group in rig.groups:
+            blocks, offsets = [], [0]
+            for name in group.names:
+                keys = rig.curves[name].keys[:, :, :2]  # 3D CVs project onto x-y
+                mapped = np.einsum("rn,knd->krd", self.plans[name].matrix, keys)
+                blocks.append(mapped.reshape(keys.shape[0], -1))
+                offsets.append(offsets[-1] + blocks[-1].shape[1])
+            self._mapped.append((group.track, group.names, np.concatenate(blocks, axis=1), tuple(offsets)))
+
+    def points(self, times: Array) -> dict[str, Array]:
+        """Path points of every curve at ``times``: ``{name: (m, rows, 2)}``."""
+        out: dict[str, Array] = {}
+        for track, names, mapped, offsets in self._mapped:
+            if track.linear:
+                values = trajectory.weights(track, times) @ mapped
+                for i, name in enumerate(names):
+                    out[name] = values[:, offsets[i] : offsets[i + 1]].reshape(times.shape[0], -1, 2)
+            else:  # nonlinear: interpolate CVs first, then map
+                for name in names:
+                    cvs = self.rig.curves[name].cvs(times)[:, :, :2]
+                    out[name] = np.einsum("rn,mnd->mrd", self.plans[name].matrix, cvs)
+        return {name: out[name] for name in self.rig.curves}
+
+    def frames(self, numbers: NDArray[np.int64], times: Array) -> Iterator[Frame]:
+        """Frames for frame ``numbers`` showing the drawings at ``times``."""
+        points = self.points(np.asarray(times, dtype=np.float64))
+        canvas = self.scene.canvas
+        for i, number in enumerate(numbers):
+            paths = []
+            for name, plan in self.plans.items():
+                pts = points[name][i]
+                kind = plan.kind
+                if kind == "flat":
+                    d1 = self.rig.curves[name].basis.degree + 1
+                    pts = flatten(pts.reshape(-1, d1, 2), self.flatness)
+                    kind = "line"
+                if kind == "line" and plan.closed:
+                    pts = pts[:-1]
+                paths.append(FramePath(name, kind, pts, plan.closed, plan.style))
+            yield Frame(int(number), canvas.width, canvas.height, self.background, tuple(paths))
+
+
+def _line_rows(pieces: Array, segments: int, count: int) -> Array:
+    """Degree-1 pieces ``(2 S, n)`` → polyline rows ``(S + 1, n)``."""
+    pairs = pieces.reshape(segments, 2, count)
+    return np.concatenate([pairs[:1, 0], pairs[:, 1]], axis=0)

@@ -1,0 +1,1 @@
+"""The scene file: pydantic models, loading with source positions, JSON Schema."""

@@ -1,0 +1,182 @@
+"""Load a scene file into a validated :class:`~.model.Scene`, or raise located problems.
+
+Every problem becomes one :class:`~inbetween_cli.errors.Problem` naming file, line,
+column and field path, e.g.
+``scene.yaml:14:9: curves.nose.keys[2].cvs: expected 7 control vertices as at t=0, got 6``.
+"""
+
+from __future__ import annotations
+
+import difflib
+import os
+from dataclasses import dataclass
+from typing import Any
+
+from pydantic import ValidationError
+
+from ..errors import Problem, SceneError
+from . import rules
+from .model import Scene
+from .source import Path, Source, SourceError, parse
+
+#: Largest scene file read, in bytes (see ``--max-file-size``).
+MAX_FILE_BYTES = 64 * 1024 * 1024
+
+
+@dataclass(frozen=True)
+class LoadedScene:
+    """A validated scene with where it came from."""
+
+    path: str
+    scene: Scene
+    source: Source
+
+
+def format_path(path: Path) -> str:
+    """``("curves", "nose", "keys", 2)`` → ``curves.nose.keys[2]``."""
+    out = ""
+    for part in path:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out
+
+
+def _data_path(data: Any, loc: tuple[Any, ...]) -> Path:
+    """Keep the parts of a pydantic ``loc`` that index into the data (drops union tags)."""
+    out: list[str | int] = []
+    here = data
+    for part in loc:
+        if isinstance(here, dict) and part in here:
+            out.append(part)
+            here = here[part]
+        elif isinstance(here, list) and isinstance(part, int) and 0 <= part < len(here):
+            out.append(part)
+            here = here[part]
+    return tuple(out)
+
+
+def _message(err: dict[str, Any]) -> str:
+    kind = err["type"]
+    value = err.get("input")
+    shown = repr(value) if not isinstance(value, (dict, list)) else type(value).__name__
+    if kind in ("float_type", "float_parsing", "int_type", "int_parsing"):
+        what = "a whole number" if kind.startswith("int") else "a number"
+        return f"expected {what}, got {shown}"
+    if kind == "int_from_float":
+        return f"expected a whole number, got {shown}"
+    if kind == "finite_number":
+        return f"expected a finite number, got {shown}"
+    if kind == "missing":
+        return "required field is missing"
+    if kind == "literal_error":
+        expected = err.get("ctx", {}).get("expected", "")
+        options = [o.strip().strip("'") for o in expected.replace(" or ", ", ").split(",")]
+        close = difflib.get_close_matches(str(value), options, n=1, cutoff=0.5)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        return f"{shown} is not allowed; expected {expected}{hint}"
+    if kind in ("list_type", "tuple_type"):
+        return f"expected a list, got {shown}"
+    if kind in ("dict_type", "model_type", "model_attributes_type"):
+        return f"expected a mapping of fields, got {shown}"
+    if kind == "bool_type" or kind == "bool_parsing":
+        return f"expected true or false, got {shown}"
+    if kind == "string_type":
+        return f"expected a string, got {shown}"
+    if kind == "string_pattern_mismatch":
+        return f"{shown} is not a valid name: use letters, digits, '_', '-' and '.', starting with a letter or '_'"
+    return str(err["msg"])
+
+
+def validate(data: Any, source: Source, file: str) -> Scene:
+    """Validate parsed data; raise :class:`SceneError` with every located problem."""
+    if not isinstance(data, dict):
+        raise SceneError(
+            [Problem(file, 1, 1, "", "a scene file is a mapping with inbetween, canvas, timing and curves")]
+        )
+    try:
+        scene = Scene.model_validate(data)
+    except ValidationError as err:
+        problems: list[Problem] = []
+        seen: set[str] = set()
+        for e in err.errors():
+            path = _data_path(data, e["loc"])
+            key = False
+            if e["type"] == "unknown_field":
+                path = path + (e["ctx"]["field"],)
+                key = True
+            elif e["type"] == "missing":
+                # point at the mapping that lacks it, name the missing field
+                path = path + (e["loc"][-1],)
+            name = format_path(path)
+            if name in seen:
+                continue
+            seen.add(name)
+            line, col = source.locate(path, key=key)
+            problems.append(Problem(file, line, col, name, _message(e)))
+        raise SceneError(problems) from None
+    found = rules.check(scene)
+    if found:
+        raise SceneError([Problem(file, *source.locate(path), format_path(path), msg) for path, msg in found])
+    return scene
+
+
+def read_text(path: str, max_bytes: int = MAX_FILE_BYTES) -> str:
+    """Read a scene file as UTF-8 (a UTF-8 or UTF-16 byte-order mark is honoured)."""
+    try:
+        size = os.path.getsize(path)
+        if size > max_bytes:
+            raise SceneError(
+                [
+                    Problem(
+                        path,
+                        0,
+                        0,
+                        "",
+                        f"file is {size} bytes, more than the limit of {max_bytes} (raise it with --max-file-size)",
+                    )
+                ]
+            )
+        with open(path, "rb") as fh:
+            raw = fh.read(max_bytes + 1)
+    except OSError as err:
+        raise SceneError([Problem(path, 0, 0, "", f"cannot read: {err.strerror or err}")]) from None
+    try:
+        if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
+            return raw.decode("utf-16")
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as err:
+        line = raw[: err.start].count(b"\n") + 1
+        col = err.start - (raw.rfind(b"\n", 0, err.start) + 1) + 1
+        raise SceneError([Problem(path, line, col, "", "file is not UTF-8 text")]) from None
+
+
+def read_scene(path: str | os.PathLike[str], text: str | None = None) -> LoadedScene:
+    """Read, parse and validate a scene file.
+
+    The format follows the extension: ``.json`` is JSON, anything else YAML.
+
+    Raises
+    ------
+    SceneError
+        With one located :class:`Problem` per problem found.
+    """
+    file = os.fspath(path)
+    if text is None:
+        text = read_text(file)
+    kind = "json" if file.lower().endswith(".json") else "yaml"
+    try:
+        source = parse(text, kind)
+    except SourceError as err:
+        raise SceneError([Problem(file, err.line, err.column, "", err.message)]) from None
+    scene = validate(source.data, source, file)
+    return LoadedScene(file, scene, source)
+
+
+def load_scene(path: str | os.PathLike[str]) -> Scene:
+    """Load and validate a scene file (YAML or JSON); the public entry point.
+
+    Raises
+    ------
+    SceneError
+        Invalid input, with located problems.
+    """
+    return read_scene(path).scene

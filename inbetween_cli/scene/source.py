@@ -1,0 +1,197 @@
+"""Read YAML or JSON text into plain data plus the source position of every field.
+
+YAML is composed with PyYAML's safe loader into nodes, and plain data is built from
+the nodes here, so no tag can construct an object, duplicate keys are errors, and
+every value keeps its ``(line, column)``. JSON is parsed by :mod:`json` (the data is
+authoritative) and positioned through the same YAML node walk, which reads JSON.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from dataclasses import dataclass, field
+from typing import Any
+
+import yaml
+
+Path = tuple[str | int, ...]
+
+_T = "tag:yaml.org,2002:"
+_SAFE_TAGS = {_T + t for t in ("str", "int", "float", "bool", "null")}
+
+
+class Loader(yaml.SafeLoader):
+    """PyYAML's safe loader with the YAML 1.2 core schema for plain scalars.
+
+    YAML 1.1 (PyYAML's default) reads ``on: 1`` as ``True: 1``, ``1e-6`` as a string,
+    ``012`` as octal and ``1:20`` as 80; the 1.2 core schema, like JSON, does not.
+    """
+
+    yaml_implicit_resolvers: dict[str, list[tuple[str, re.Pattern[str]]]] = {}
+
+
+_CORE = [
+    ("null", r"~|null|Null|NULL|", "~nN"),
+    ("bool", r"true|True|TRUE|false|False|FALSE", "tTfF"),
+    ("int", r"[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+", "-+0123456789"),
+    (
+        "float",
+        r"[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN)",
+        "-+0123456789.",
+    ),
+]
+for _name, _regex, _first in _CORE:
+    Loader.add_implicit_resolver(
+        _T + _name, re.compile(f"^(?:{_regex})$"), list(_first) + ([""] if _name == "null" else [])
+    )
+
+
+def _scalar(tag: str, value: str) -> Any:
+    """Construct a core-schema scalar."""
+    if tag == _T + "null":
+        return None
+    if tag == _T + "bool":
+        if value.lower() not in ("true", "false"):
+            raise ValueError(f"{value!r} is not true or false")
+        return value.lower() == "true"
+    if tag == _T + "int":
+        if value.startswith("0o"):
+            return int(value[2:], 8)
+        if value.startswith("0x"):
+            return int(value[2:], 16)
+        return int(value, 10)
+    if tag == _T + "float":
+        low = value.lower().lstrip("+")
+        if low in (".inf", "-.inf", ".nan"):
+            return float(low.replace(".", ""))
+        return float(value)
+    return value
+
+
+class SourceError(Exception):
+    """The text is not well-formed; carries a 1-based line and column."""
+
+    def __init__(self, message: str, line: int, column: int) -> None:
+        super().__init__(message)
+        self.message, self.line, self.column = message, line, column
+
+
+@dataclass
+class Source:
+    """Parsed data and positions: ``positions[path] = (line, column)``, 1-based.
+
+    ``key_positions`` holds the position of each mapping key itself (for
+    "unknown field" messages that point at the key).
+    """
+
+    data: Any
+    positions: dict[Path, tuple[int, int]] = field(default_factory=dict)
+    key_positions: dict[Path, tuple[int, int]] = field(default_factory=dict)
+
+    def locate(self, path: Path, key: bool = False) -> tuple[int, int]:
+        """Position of ``path``, or of its nearest ancestor that has one."""
+        table = self.key_positions if key else self.positions
+        for end in range(len(path), -1, -1):
+            hit = table.get(path[:end]) or self.positions.get(path[:end])
+            if hit:
+                return hit
+        return (1, 1)
+
+
+class _Walker:
+    def __init__(self, loader: Loader, max_nodes: int) -> None:
+        self.loader = loader
+        self.positions: dict[Path, tuple[int, int]] = {}
+        self.key_positions: dict[Path, tuple[int, int]] = {}
+        self.budget = max_nodes
+
+    def build(self, node: yaml.Node, path: Path) -> Any:
+        self.budget -= 1
+        if self.budget < 0:
+            raise SourceError("document expands to too many values (YAML aliases or sheer size)", *_pos(node))
+        self.positions[path] = _pos(node)
+        if isinstance(node, yaml.MappingNode):
+            out: dict[Any, Any] = {}
+            self.loader.flatten_mapping(node)
+            for key_node, value_node in node.value:
+                key = self.build_scalar_key(key_node)
+                if key in out:
+                    raise SourceError(f"duplicate key {key!r}", *_pos(key_node))
+                self.key_positions[path + (key,)] = _pos(key_node)
+                out[key] = self.build(value_node, path + (key,))
+            return out
+        if isinstance(node, yaml.SequenceNode):
+            return [self.build(item, path + (i,)) for i, item in enumerate(node.value)]
+        assert isinstance(node, yaml.ScalarNode)
+        return self.scalar(node)
+
+    def scalar(self, node: yaml.ScalarNode) -> Any:
+        if node.tag not in _SAFE_TAGS:
+            raise SourceError(f"tag {node.tag!r} is not allowed in a scene file", *_pos(node))
+        try:
+            return _scalar(node.tag, node.value)
+        except ValueError as err:
+            raise SourceError(str(err), *_pos(node)) from None
+
+    def build_scalar_key(self, node: yaml.Node) -> Any:
+        if not isinstance(node, yaml.ScalarNode):
+            raise SourceError("mapping keys must be plain scalars", *_pos(node))
+        return self.scalar(node)
+
+
+def _pos(node: yaml.Node) -> tuple[int, int]:
+    return (node.start_mark.line + 1, node.start_mark.column + 1)
+
+
+def parse(text: str, kind: str, max_nodes: int = 10_000_000) -> Source:
+    """Parse ``text`` as ``kind`` ("yaml" or "json").
+
+    Raises
+    ------
+    SourceError
+        Malformed text, duplicate keys, disallowed tags, too many values.
+    """
+    if kind == "json":
+        try:
+            data = json.loads(text, parse_constant=_reject_constant)
+        except json.JSONDecodeError as err:
+            raise SourceError(err.msg, err.lineno, err.colno) from None
+        except ValueError as err:
+            raise SourceError(str(err), 1, 1) from None
+        try:
+            positioned = _parse_yaml(text, max_nodes)
+        except (SourceError, yaml.YAMLError, RecursionError):
+            return Source(data)
+        return Source(data, positioned.positions, positioned.key_positions)
+    return _parse_yaml(text, max_nodes)
+
+
+def _reject_constant(name: str) -> float:
+    raise ValueError(f"{name} is not a number JSON allows")
+
+
+def _parse_yaml(text: str, max_nodes: int) -> Source:
+    loader = Loader(text)
+    try:
+        try:
+            node = loader.get_single_node()
+        except yaml.MarkedYAMLError as err:
+            mark = err.problem_mark or err.context_mark
+            line, col = (mark.line + 1, mark.column + 1) if mark else (1, 1)
+            message = err.problem or err.context or "malformed YAML"
+            raise SourceError(message, line, col) from None
+        except yaml.YAMLError as err:
+            raise SourceError(str(err).splitlines()[0], 1, 1) from None
+        if node is None:
+            return Source(None)
+        walker = _Walker(loader, max_nodes)
+        try:
+            data = walker.build(node, ())
+        except yaml.constructor.ConstructorError as err:
+            mark = err.problem_mark
+            line, col = (mark.line + 1, mark.column + 1) if mark else (1, 1)
+            raise SourceError(err.problem or "cannot read value", line, col) from None
+        return Source(data, walker.positions, walker.key_positions)
+    finally:
+        loader.dispose()
