@@ -120,7 +120,7 @@ def check_curve(name: str, curve: Curve) -> list[tuple[Path, str]]:
                     f"expected {count + d + 1} knots (control vertices + degree + 1), got {len(knots)}",
                 )
             )
-        elif any(b < a for a, b in zip(knots, knots[1:])):
+        elif any(b < a for a, b in zip(knots, knots[1:], strict=False)):
             out.append((here + ("knots",), "knots must not decrease"))
         elif not knots[count] > knots[d]:
             out.append((here + ("knots",), f"the domain [knots[{d}], knots[{count}]] is empty"))
