@@ -30,6 +30,7 @@ format: $(STAMP)
 
 schemas: $(STAMP)
 	$(BIN)/inbetween schema > schemas/scene.schema.json
+	$(BIN)/inbetween schema --report > schemas/report.schema.json
 
 check: lint test
 	$(BIN)/inbetween schema | diff -u schemas/scene.schema.json -

@@ -29,10 +29,10 @@ class _DefaultGroup(click.Group):
 
 
 def _fail(err: InbetweenError) -> None:
-    """Print each problem on its own line and exit 2."""
+    """Print each problem on its own line (``file:line:column: path: message``) and exit 2."""
     if isinstance(err, SceneError):
         for problem in err.problems:
-            click.echo(f"error: {problem}", err=True)
+            click.echo(str(problem), err=True)
     else:
         click.echo(f"error: {err}", err=True)
     sys.exit(EXIT_INPUT)
@@ -74,6 +74,44 @@ def main() -> None:
     """
 
 
+def _exit_code(report: Any, strict: bool) -> int:
+    s = report.summary
+    if s.violated or s.broken_at_keys:
+        return EXIT_CONSTRAINT
+    if strict and s.observed:
+        return EXIT_CONSTRAINT
+    return EXIT_OK
+
+
+def _table(report: Any) -> list[str]:
+    """Compact verdict table, one line per constraint, a reason under each failure."""
+    from .report import first_failure, summary_line
+
+    lines = [f"{report.scene}: {summary_line(report.summary)}"]
+    width = max((len(c.name) for c in report.constraints), default=0)
+    for c in report.constraints:
+        lines.append(
+            f"  {c.verdict:<15} {c.name:<{width}}  {c.kind:<14} max {c.max_residual:.3g} {c.unit}"
+            f" at frame {c.worst_frame} (tolerance {c.tolerance:.3g})"
+        )
+        if c.verdict != "guaranteed":
+            for p in c.parts:
+                why = first_failure(p)
+                if why and p.verdict != "guaranteed":
+                    lines.append(f"      {p.label}: {why}")
+    return lines
+
+
+_samples_option = click.option(
+    "--samples",
+    default=3,
+    show_default=True,
+    type=click.IntRange(0, 1000),
+    help="Extra times measured between consecutive drawings.",
+)
+_strict_option = click.option("--strict", is_flag=True, help="Exit 1 when any constraint is not guaranteed.")
+
+
 @main.command()
 @click.argument("scene", type=click.Path(dir_okay=False))
 @click.option(
@@ -94,14 +132,31 @@ def main() -> None:
 @click.option(
     "--format", "fmt", default="svg,png", show_default=True, metavar="LIST", help="svg, png or svg,png."
 )
+@click.option("--overlay", is_flag=True, help="Draw constraint points: green within tolerance, red not.")
+@_samples_option
+@_strict_option
 @click.option("-q", "--quiet", is_flag=True, help="No progress or summary.")
-def render(scene: str, out_dir: str, frames: str | None, fmt: str, quiet: bool) -> None:
-    """Render SCENE's frames into DIR as frame_NNNN.svg / .png."""
+def render(
+    scene: str,
+    out_dir: str,
+    frames: str | None,
+    fmt: str,
+    overlay: bool,
+    samples: int,
+    strict: bool,
+    quiet: bool,
+) -> None:
+    """Render SCENE's frames into DIR as frame_NNNN.svg / .png, with report.json and report.md.
+
+    Exit status 1 when a constraint is violated or broken at the keys (with --strict,
+    also when one is only observed), 2 for invalid input.
+    """
     first, last = _frames_option(frames)
     formats = _formats_option(fmt)
-    from .pipeline import plan
+    from .pipeline import check, overlay_markers, plan, write_report
     from .pipeline import render as run
     from .scene.load import read_scene
+    from .timeline import compile_scene
 
     try:
         loaded = read_scene(scene)
@@ -111,50 +166,142 @@ def render(scene: str, out_dir: str, frames: str | None, fmt: str, quiet: bool) 
             raise click.BadParameter(
                 f"{frames!r} selects no frame of the scene's range {lo}:{hi}", param_hint="--frames"
             )
-        show = not quiet and sys.stderr.isatty()
-        if show:
+        rig = compile_scene(loaded.scene)
+        checked = check(loaded.scene, scene, job, samples, rig)
+        markers = overlay_markers(checked.results, job) if overlay else None
+        if not quiet and sys.stderr.isatty():
             with click.progressbar(
                 length=int(job.frames.shape[0]), label="rendering", file=sys.stderr
             ) as bar:
-                written = run(loaded.scene, out_dir, job, progress=bar.update)
+                written = run(loaded.scene, out_dir, job, progress=bar.update, markers=markers, rig=rig)
         else:
-            written = run(loaded.scene, out_dir, job)
+            written = run(loaded.scene, out_dir, job, markers=markers, rig=rig)
+        written += write_report(out_dir, checked.report)
     except InbetweenError as err:
         _fail(err)
     if not quiet:
+        for line in _table(checked.report) if checked.report.constraints else []:
+            click.echo(line, err=True)
         click.echo(f"wrote {len(written)} files for {job.frames.shape[0]} frames to {out_dir}", err=True)
+    sys.exit(_exit_code(checked.report, strict))
 
 
 @main.command()
 @click.argument("scenes", nargs=-1, required=True, type=click.Path(dir_okay=False))
+@click.option("--frames", "frames", default=None, metavar="A:B", help="Measure only frames A..B.")
+@_samples_option
+@_strict_option
+@click.option(
+    "--json", "as_json", is_flag=True, help="Print the report JSON to stdout (a list for several scenes)."
+)
 @click.option("-q", "--quiet", is_flag=True, help="Print problems only.")
-def validate(scenes: tuple[str, ...], quiet: bool) -> None:
-    """Load and validate scene files without rendering."""
+def validate(
+    scenes: tuple[str, ...], frames: str | None, samples: int, strict: bool, as_json: bool, quiet: bool
+) -> None:
+    """Validate scene files, check their constraints and measure every frame; write nothing.
+
+    Exit status 2 when a file is invalid, else 1 when a constraint is violated or
+    broken at the keys (with --strict, also when one is only observed), else 0.
+    """
+    import json
+
+    from .pipeline import check, plan
+    from .report import to_json
     from .scene.load import read_scene
 
-    failed = False
+    first, last = _frames_option(frames)
+    invalid, code, reports = False, EXIT_OK, []
     for path in scenes:
         try:
             loaded = read_scene(path)
         except SceneError as err:
-            failed = True
+            invalid = True
             for problem in err.problems:
-                click.echo(f"error: {problem}", err=True)
+                click.echo(str(problem), err=True)
+            continue
+        job = plan(loaded.scene, first, last)
+        report = check(loaded.scene, path, job, samples).report
+        reports.append(report)
+        code = max(code, _exit_code(report, strict))
+        if as_json:
             continue
         if not quiet:
             s = loaded.scene
             click.echo(
                 f"{path}: ok: {len(s.curves)} curves, frames {s.timing.frames[0]}..{s.timing.frames[1]}"
             )
-    sys.exit(EXIT_INPUT if failed else EXIT_OK)
+        if report.constraints and (not quiet or code):
+            for line in _table(report):
+                click.echo(line)
+    if as_json:
+        if len(scenes) == 1 and reports:
+            click.echo(to_json(reports[0]), nl=False)
+        elif reports:
+            click.echo(json.dumps([json.loads(to_json(r)) for r in reports], indent=2, ensure_ascii=False))
+    sys.exit(EXIT_INPUT if invalid else code)
 
 
 @main.command()
-def schema() -> None:
-    """Print the scene file's JSON Schema."""
-    from .scene.schema import scene_schema_text
+@click.argument("scene", type=click.Path(dir_okay=False, exists=False))
+@click.option(
+    "-o",
+    "--output",
+    "out_file",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="The snapped scene file to write.",
+)
+@click.option("--in-place", is_flag=True, help="Overwrite SCENE itself.")
+@click.option("--force", is_flag=True, help="Overwrite an existing output file.")
+@click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors.")
+def snap(scene: str, out_file: str | None, in_place: bool, force: bool, quiet: bool) -> None:
+    """Move keys' CVs by the least amount so every linear constraint holds exactly.
 
-    click.echo(scene_schema_text(), nl=False)
+    Writes a new scene file that keeps the input's comments, order and layout; only
+    the numbers that moved change. Never overwrites SCENE unless --in-place.
+    """
+    import os
+
+    from .output import write_atomic
+    from .scene.load import read_scene, read_text
+    from .snap import rewrite, snap_keys
+
+    if in_place and out_file is not None and os.path.abspath(out_file) != os.path.abspath(scene):
+        raise click.UsageError("give -o or --in-place, not both")
+    if not in_place and out_file is None:
+        raise click.UsageError("give -o FIXED.yaml (or --in-place to overwrite SCENE)")
+    target = scene if in_place else str(out_file)
+    if not in_place and os.path.exists(target):
+        if os.path.abspath(target) == os.path.abspath(scene):
+            raise click.UsageError(f"{target} is the input; use --in-place to overwrite it")
+        if not force:
+            raise click.UsageError(f"{target} exists; use --force to overwrite it")
+    try:
+        text = read_text(scene)
+        loaded = read_scene(scene, text)
+        keys, moves = snap_keys(loaded.scene)
+        new_text = rewrite(text, loaded.source, loaded.scene, keys)
+        write_atomic(target, new_text.encode("utf-8"))
+    except InbetweenError as err:
+        _fail(err)
+    if not quiet:
+        for m in moves:
+            click.echo(
+                f"{m.curve} t={m.t:g}: moved {m.cvs} CV{'s' if m.cvs != 1 else ''} by up to {m.largest:.3g} ({m.parts} constraint part{'s' if m.parts != 1 else ''})",
+                err=True,
+            )
+        click.echo(
+            f"{'nothing moved' if not moves else f'{len(moves)} keys moved'}; wrote {target}", err=True
+        )
+
+
+@main.command()
+@click.option("--report", "which", flag_value="report", help="The report.json schema instead.")
+def schema(which: str | None) -> None:
+    """Print the scene file's JSON Schema (or, with --report, report.json's)."""
+    from .scene.schema import report_schema_text, scene_schema_text
+
+    click.echo(report_schema_text() if which == "report" else scene_schema_text(), nl=False)
 
 
 def run(argv: list[str] | None = None) -> Any:

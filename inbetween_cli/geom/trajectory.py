@@ -143,7 +143,7 @@ def natural_system(times: Array, ends: str) -> tuple[Array, Array]:
 
 def condition_number(track: Track) -> float:
     """Condition number of the method's linear system (1 for local methods)."""
-    if track.method != "natural" or len(track.times) < 3:
+    if track.method != "natural" or len(track.times) < 2:
         return 1.0
     a, _ = natural_system(np.asarray(track.times), track.ends)
     return float(np.linalg.cond(a))
@@ -184,7 +184,7 @@ def weights(track: Track, t: Array) -> Array:
         np.add.at(w, (m, seg + 1), s)
         return w
     if track.method == "natural":
-        if k_count == 2:
+        if k_count == 2 and track.ends == "natural":
             return weights(Track(track.times, "linear", ease_in=track.ease_in, ease_out=track.ease_out), t)
         a, r = natural_system(times, track.ends)
         e = np.linalg.solve(a, r)  # M = E @ ρ  (thesis eq. 5.11)

@@ -147,6 +147,11 @@ class FrameBuilder:
                     kind = "line"
                 if kind == "line" and plan.closed:
                     pts = pts[:-1]
+                elif kind == "cubic" and plan.closed:
+                    # the last segment ends on the start point; rounding (closed
+                    # B-splines) leaves ~1e-13 gaps, which AGG strokes as a notch
+                    pts = pts.copy()
+                    pts[-1] = pts[0]
                 paths.append(FramePath(name, kind, pts, plan.closed, plan.style))
             yield Frame(int(number), canvas.width, canvas.height, self.background, tuple(paths))
 

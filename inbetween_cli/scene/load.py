@@ -73,6 +73,14 @@ def _message(err: dict[str, Any]) -> str:
         close = difflib.get_close_matches(str(value), options, n=1, cutoff=0.5)
         hint = f"; did you mean {close[0]!r}?" if close else ""
         return f"{shown} is not allowed; expected {expected}{hint}"
+    if kind == "union_tag_invalid":
+        ctx = err.get("ctx", {})
+        options = [o.strip().strip("'") for o in ctx.get("expected_tags", "").split(",")]
+        close = difflib.get_close_matches(str(ctx.get("tag")), options, n=1, cutoff=0.5)
+        hint = f"did you mean {close[0]!r}?" if close else "expected one of " + ", ".join(options)
+        return f"unknown constraint kind {ctx.get('tag')!r}; {hint}"
+    if kind == "union_tag_not_found":
+        return "a constraint needs a kind (point, tangent, attach, ...)"
     if kind in ("list_type", "tuple_type"):
         return f"expected a list, got {shown}"
     if kind in ("dict_type", "model_type", "model_attributes_type"):
@@ -99,7 +107,7 @@ def validate(data: Any, source: Source, file: str) -> Scene:
         seen: set[str] = set()
         for e in err.errors():
             path = _data_path(data, e["loc"])
-            key = False
+            key = bool(e["loc"]) and e["loc"][-1] == "[key]"  # a bad mapping key: point at the key
             if e["type"] == "unknown_field":
                 path = path + (e["ctx"]["field"],)
                 key = True

@@ -9,7 +9,7 @@ frozen and forbid unknown fields, suggesting the closest known name.
 from __future__ import annotations
 
 import difflib
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 from pydantic_core import PydanticCustomError
@@ -145,6 +145,236 @@ class Curve(Model):
         return 1 if self.basis == "polyline" else 3
 
 
+# --- constraints -------------------------------------------------------------------------
+
+
+class SegmentParam(Model):
+    """A point on a curve by segment and local parameter: global ``segment + u``."""
+
+    segment: Annotated[int, Field(strict=True, ge=0)]
+    u: Annotated[float, Field(strict=True, ge=0.0, le=1.0)]
+
+
+Param = Union[Number, Literal["start", "end"], SegmentParam]
+PARAM_HELP = "expected a parameter in [0, segments], start, end, {segment: i, u: s} or {time: parameter, ...}"
+Positive = Annotated[float, Field(strict=True, gt=0, allow_inf_nan=False)]
+
+
+class CurveRef(Model):
+    """A fixed point of a curve, or one that moves between keys (parameter-varying).
+
+    ``at`` is a global parameter in ``[0, segments]``, ``start``, ``end``,
+    ``{segment: i, u: s}``, or a mapping from key time to parameter
+    (``{0: 0.2, 24: 0.6}``: the parameter moves linearly in time between those keys,
+    thesis App. B eq. B.1; never guaranteed).
+    """
+
+    curve: str = Field(description="Curve name.")
+    at: Param | dict[float, Param] = Field(description="Where on the curve.")
+
+    @field_validator("at", mode="before")
+    @classmethod
+    def _param_shape(cls, value: Any) -> Any:
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, (int, float, str, dict))
+            or (isinstance(value, str) and value not in ("start", "end"))
+        ):
+            raise PydanticCustomError("param", PARAM_HELP + ", got {value}", {"value": repr(value)})
+        if isinstance(value, dict) and set(value) != {"segment", "u"}:
+            for time, param in value.items():
+                if isinstance(param, bool) or not isinstance(param, (int, float, str, dict)):
+                    raise PydanticCustomError("param", PARAM_HELP + ", got {value}", {"value": repr(param)})
+                if isinstance(time, bool) or not isinstance(time, (int, float, str)):
+                    raise PydanticCustomError("param", "key times of a moving parameter are numbers")
+        return value
+
+
+class Transform(Model):
+    """An affine map applied to the ``b`` side: ``a = scale · Rot(rotate) · b + translate``.
+
+    Or ``matrix``: a homogeneous ``(dim + 1) × (dim + 1)`` matrix ``M`` with
+    ``[a, 1]ᵀ = M [b, 1]ᵀ`` (last row ``0 … 0 1``). ``rotate`` is in degrees,
+    counter-clockwise in x-y (clockwise on screen, where y grows downward).
+    """
+
+    scale: Number = 1.0
+    rotate: Number = 0.0
+    translate: list[Number] | None = None
+    matrix: list[list[Number]] | None = None
+
+
+class _Constraint(Model):
+    name: str | None = Field(None, description="Name in the report; default kind + index.")
+    tolerance: Positive | None = Field(None, description="Tolerance in this kind's unit.")
+
+
+class PointConstraint(_Constraint):
+    """``a`` and ``b`` are the same point (thesis eq. 4.1), optionally through a transform (4.2, 4.4)."""
+
+    kind: Literal["point"]
+    a: CurveRef
+    b: CurveRef
+    transform: Transform | None = None
+
+
+class TangentConstraint(_Constraint):
+    """``a'(u) = scale · b'(v)`` (eq. 4.3, λ = 1); scale inferred from the first key."""
+
+    kind: Literal["tangent"]
+    a: CurveRef
+    b: CurveRef
+    scale: Number | None = None
+
+
+class DerivativeConstraint(_Constraint):
+    """``a^(order)(u) = scale · b^(order)(v)`` (eq. 4.3)."""
+
+    kind: Literal["derivative"]
+    order: Annotated[int, Field(strict=True, ge=1, le=12)] = 1
+    scale: Number | None = None
+    a: CurveRef
+    b: CurveRef
+
+
+class AttachConstraint(_Constraint):
+    """Point and tangent (eq. 4.5, Mickey's nose); tangent scale inferred unless given."""
+
+    kind: Literal["attach"]
+    a: CurveRef
+    b: CurveRef
+    scale: Number | None = None
+
+
+class AngleConstraint(_Constraint):
+    """The angle between the tangents ``a'`` and ``b'`` is ``degrees`` (eq. 4.6)."""
+
+    kind: Literal["angle"]
+    a: CurveRef
+    b: CurveRef
+    degrees: Annotated[float, Field(strict=True, ge=0, le=180)]
+
+
+class DistanceConstraint(_Constraint):
+    """``|a - b| = value`` (eq. 4.15); value inferred from the first key."""
+
+    kind: Literal["distance"]
+    a: CurveRef
+    b: CurveRef
+    value: Annotated[float, Field(strict=True, ge=0, allow_inf_nan=False)] | None = None
+
+
+class AreaConstraint(_Constraint):
+    """A closed curve's enclosed area is ``value`` (eq. 4.11); inferred from the first key."""
+
+    kind: Literal["area"]
+    curve: str
+    value: Positive | None = None
+
+
+class InsideConstraint(_Constraint):
+    """Every point of ``curve`` lies inside the closed curve ``of`` (eq. 4.9)."""
+
+    kind: Literal["inside"]
+    curve: str
+    of: str
+
+
+class OutsideConstraint(_Constraint):
+    """No point of ``curve`` lies inside the closed curve ``of`` (eq. 4.9)."""
+
+    kind: Literal["outside"]
+    curve: str
+    of: str
+
+
+class FilletConstraint(_Constraint):
+    """``joiner`` starts on ``a`` and ends on ``b``, tangent to both (eq. 4.8)."""
+
+    kind: Literal["fillet"]
+    joiner: str
+    a: CurveRef
+    b: CurveRef
+    degrees: Annotated[float, Field(strict=True, ge=0, le=180)] | None = Field(
+        None, description="Optional angle between the tangents of a and b."
+    )
+
+
+class TJunctionConstraint(_Constraint):
+    """``b`` (usually a curve's end) lies on ``a``; optional angle between them."""
+
+    kind: Literal["t-junction"]
+    a: CurveRef
+    b: CurveRef
+    degrees: Annotated[float, Field(strict=True, ge=0, le=180)] | None = None
+
+
+class IntersectionConstraint(_Constraint):
+    """``a`` and ``b`` cross at the given points; optional crossing angle."""
+
+    kind: Literal["intersection"]
+    a: CurveRef
+    b: CurveRef
+    degrees: Annotated[float, Field(strict=True, ge=0, le=180)] | None = None
+
+
+class TwoPointLoopConstraint(_Constraint):
+    """``curve`` starts on ``on`` at ``at[0]`` and ends on it at ``at[1]`` (a mug's handle)."""
+
+    kind: Literal["two-point-loop"]
+    curve: str
+    on: str
+    at: tuple[Param, Param]
+    degrees: Annotated[float, Field(strict=True, ge=0, le=180)] | None = None
+
+
+class JoinConstraint(_Constraint):
+    """``joiner`` starts on ``a`` and ends on ``b`` (a bridge); optional angles at both ends."""
+
+    kind: Literal["join"]
+    joiner: str
+    a: CurveRef
+    b: CurveRef
+    degrees: Annotated[float, Field(strict=True, ge=0, le=180)] | None = None
+
+
+Constraint = Annotated[
+    Union[
+        PointConstraint,
+        TangentConstraint,
+        DerivativeConstraint,
+        AttachConstraint,
+        AngleConstraint,
+        DistanceConstraint,
+        AreaConstraint,
+        InsideConstraint,
+        OutsideConstraint,
+        FilletConstraint,
+        TJunctionConstraint,
+        IntersectionConstraint,
+        TwoPointLoopConstraint,
+        JoinConstraint,
+    ],
+    Field(discriminator="kind"),
+]
+CONSTRAINT_KINDS = (
+    "point",
+    "tangent",
+    "derivative",
+    "attach",
+    "angle",
+    "distance",
+    "area",
+    "inside",
+    "outside",
+    "fillet",
+    "t-junction",
+    "intersection",
+    "two-point-loop",
+    "join",
+)
+
+
 class Scene(Model):
     """A scene file, format version 1."""
 
@@ -158,4 +388,4 @@ class Scene(Model):
         None, description="Constraint tolerance in scene units; default 1e-6 × canvas diagonal."
     )
     curves: dict[Annotated[str, Field(pattern=CURVE_NAME)], Curve] = Field(min_length=1)
-    constraints: list[dict[str, Any]] = Field(default_factory=list)
+    constraints: list[Constraint] = Field(default_factory=list)

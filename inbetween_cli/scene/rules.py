@@ -7,8 +7,11 @@ problems. Geometry facts (segment counts, parameter ranges) come from
 
 from __future__ import annotations
 
+import difflib
+from typing import Any
+
 from ..geom.basis import CurveBasis
-from .model import Curve, Scene
+from .model import Curve, CurveRef, Scene, SegmentParam
 
 Path = tuple[str | int, ...]
 
@@ -127,6 +130,123 @@ def check_curve(name: str, curve: Curve) -> list[tuple[Path, str]]:
     return out
 
 
+def resolve_param(at: Any, segments: int) -> tuple[int, float]:
+    """``at`` (number, ``start``, ``end`` or :class:`SegmentParam`) → ``(segment, local)``.
+
+    A number ``u`` in ``[0, S]`` is segment ``min(floor(u), S - 1)``; ``start`` is
+    ``(0, 0)``; ``end`` is ``(S - 1, 1)``.
+
+    Raises
+    ------
+    ValueError
+        The parameter lies outside the curve.
+    """
+    if at == "start":
+        return 0, 0.0
+    if at == "end":
+        return segments - 1, 1.0
+    if isinstance(at, SegmentParam):
+        if at.segment >= segments:
+            raise ValueError(f"segment {at.segment} does not exist: the curve has segments 0..{segments - 1}")
+        return at.segment, float(at.u)
+    u = float(at)
+    if not 0.0 <= u <= segments:
+        raise ValueError(f"parameter {u:g} is outside the curve's range [0, {segments}]")
+    seg = min(int(u), segments - 1)
+    return seg, u - seg
+
+
+def _check_name(scene: Scene, name: str, path: Path) -> list[tuple[Path, str]]:
+    if name in scene.curves:
+        return []
+    close = difflib.get_close_matches(name, list(scene.curves), n=1, cutoff=0.5)
+    hint = f"did you mean {close[0]!r}?" if close else "curves are " + ", ".join(scene.curves)
+    return [(path, f"unknown curve {name!r}; {hint}")]
+
+
+def _check_ref(scene: Scene, ref: CurveRef, path: Path) -> list[tuple[Path, str]]:
+    bad = _check_name(scene, ref.curve, path + ("curve",))
+    if bad:
+        return bad
+    segments = curve_basis(scene.curves[ref.curve]).segments
+    if isinstance(ref.at, dict) and not ref.at:
+        return [(path + ("at",), "a moving parameter needs at least one {time: parameter} entry")]
+    params = list(ref.at.items()) if isinstance(ref.at, dict) else [(None, ref.at)]
+    for time, at in params:
+        try:
+            resolve_param(at, segments)
+        except ValueError as err:
+            where = path + ("at",) if time is None else path + ("at", time)
+            return [(where, str(err))]
+    return []
+
+
+def _dim(scene: Scene, name: str) -> int:
+    return len(scene.curves[name].keys[0].cvs[0])
+
+
+def _check_transform(transform: Any, dim: int, here: Path) -> list[tuple[Path, str]]:
+    out: list[tuple[Path, str]] = []
+    if transform.translate is not None and len(transform.translate) != dim:
+        out.append(
+            (
+                here + ("translate",),
+                f"expected {dim} numbers for a {dim}D curve, got {len(transform.translate)}",
+            )
+        )
+    if transform.matrix is not None:
+        m = transform.matrix
+        size = dim + 1
+        if len(m) != size or any(len(row) != size for row in m):
+            out.append(
+                (here + ("matrix",), f"expected a {size}×{size} homogeneous matrix for a {dim}D curve")
+            )
+        elif any(v != (1.0 if j == dim else 0.0) for j, v in enumerate(m[dim])):
+            out.append(
+                (here + ("matrix",), f"the last row of a homogeneous matrix must be {[0] * dim + [1]}")
+            )
+        elif transform.translate is not None or transform.rotate or transform.scale != 1.0:
+            out.append((here, "give either matrix or scale/rotate/translate, not both"))
+    return out
+
+
+def check_constraint(scene: Scene, index: int, c: Any) -> list[tuple[Path, str]]:
+    """Problems of constraint ``index``: unknown curves, parameters, closure, sizes."""
+    here: Path = ("constraints", index)
+    out: list[tuple[Path, str]] = []
+    for field in ("a", "b"):
+        ref = getattr(c, field, None)
+        if ref is not None:
+            out += _check_ref(scene, ref, here + (field,))
+    for field in ("curve", "of", "joiner", "on"):
+        name = getattr(c, field, None)
+        if isinstance(name, str):
+            out += _check_name(scene, name, here + (field,))
+    if out:
+        return out
+    if c.kind in ("area", "inside", "outside"):
+        target, field = (c.curve, "curve") if c.kind == "area" else (c.of, "of")
+        if not scene.curves[target].closed:
+            out.append((here + (field,), f"{c.kind} needs a closed curve; {target!r} is open"))
+    if c.kind == "two-point-loop":
+        segments = curve_basis(scene.curves[c.on]).segments
+        for i, at in enumerate(c.at):
+            try:
+                resolve_param(at, segments)
+            except ValueError as err:
+                out.append((here + ("at", i), str(err)))
+    names = [r.curve for r in (getattr(c, "a", None), getattr(c, "b", None)) if r is not None]
+    names += [getattr(c, f) for f in ("joiner", "on", "curve", "of") if isinstance(getattr(c, f, None), str)]
+    dims = {n: _dim(scene, n) for n in names}
+    if len(set(dims.values())) > 1:
+        listed = ", ".join(f"{n} is {d}D" for n, d in dims.items())
+        out.append((here, f"curves of different dimensions cannot be related: {listed}"))
+    transform = getattr(c, "transform", None)
+    if transform is not None and not out:
+        out += _check_transform(transform, dims[c.a.curve], here + ("transform",))
+    return out
+
+
 def check(scene: Scene) -> list[tuple[Path, str]]:
     """Every cross-field problem of ``scene``, in file order."""
     out: list[tuple[Path, str]] = []
@@ -137,4 +257,8 @@ def check(scene: Scene) -> list[tuple[Path, str]]:
         )
     for name, curve in scene.curves.items():
         out.extend(check_curve(name, curve))
+    if out:
+        return out
+    for index, constraint in enumerate(scene.constraints):
+        out.extend(check_constraint(scene, index, constraint))
     return out

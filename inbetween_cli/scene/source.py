@@ -19,6 +19,7 @@ Path = tuple[str | int, ...]
 
 _T = "tag:yaml.org,2002:"
 _SAFE_TAGS = {_T + t for t in ("str", "int", "float", "bool", "null")}
+_COLLECTION_TAGS = {_T + "map", _T + "seq"}
 
 
 class Loader(yaml.SafeLoader):
@@ -88,6 +89,9 @@ class Source:
     data: Any
     positions: dict[Path, tuple[int, int]] = field(default_factory=dict)
     key_positions: dict[Path, tuple[int, int]] = field(default_factory=dict)
+    #: ``spans[path] = (start, end)``: character offsets of each scalar's text, so a
+    #: value can be replaced in place without touching anything else.
+    spans: dict[Path, tuple[int, int]] = field(default_factory=dict)
 
     def locate(self, path: Path, key: bool = False) -> tuple[int, int]:
         """Position of ``path``, or of its nearest ancestor that has one."""
@@ -104,6 +108,7 @@ class _Walker:
         self.loader = loader
         self.positions: dict[Path, tuple[int, int]] = {}
         self.key_positions: dict[Path, tuple[int, int]] = {}
+        self.spans: dict[Path, tuple[int, int]] = {}
         self.budget = max_nodes
 
     def build(self, node: yaml.Node, path: Path) -> Any:
@@ -111,6 +116,8 @@ class _Walker:
         if self.budget < 0:
             raise SourceError("document expands to too many values (YAML aliases or sheer size)", *_pos(node))
         self.positions[path] = _pos(node)
+        if not isinstance(node, yaml.ScalarNode) and node.tag not in _COLLECTION_TAGS:
+            raise SourceError(f"tag {node.tag!r} is not allowed in a scene file", *_pos(node))
         if isinstance(node, yaml.MappingNode):
             out: dict[Any, Any] = {}
             self.loader.flatten_mapping(node)
@@ -124,6 +131,7 @@ class _Walker:
         if isinstance(node, yaml.SequenceNode):
             return [self.build(item, path + (i,)) for i, item in enumerate(node.value)]
         assert isinstance(node, yaml.ScalarNode)
+        self.spans[path] = (node.start_mark.index, node.end_mark.index)
         return self.scalar(node)
 
     def scalar(self, node: yaml.ScalarNode) -> Any:
@@ -153,22 +161,48 @@ def parse(text: str, kind: str, max_nodes: int = 10_000_000) -> Source:
         Malformed text, duplicate keys, disallowed tags, too many values.
     """
     if kind == "json":
+        # NaN and Infinity are read as numbers, so the model rejects them with the field
+        # path, as it does YAML's .nan and .inf. Tabs are JSON whitespace that YAML does
+        # not accept; they cannot occur raw inside JSON strings, so replacing them keeps
+        # every position.
+        positions_text = text.replace("\t", " ")
         try:
-            data = json.loads(text, parse_constant=_reject_constant)
+            data = json.loads(text, object_pairs_hook=_json_object)
         except json.JSONDecodeError as err:
             raise SourceError(err.msg, err.lineno, err.colno) from None
-        except ValueError as err:
+        except _DuplicateKey as err:
+            try:  # the YAML walk reports the same duplicate, with its position
+                _parse_yaml(positions_text, max_nodes)
+            except SourceError as located:
+                if located.message == str(err):
+                    raise located from None
+            except (yaml.YAMLError, RecursionError):
+                pass
             raise SourceError(str(err), 1, 1) from None
+        except RecursionError:
+            raise SourceError(_TOO_DEEP, 1, 1) from None
         try:
-            positioned = _parse_yaml(text, max_nodes)
+            positioned = _parse_yaml(positions_text, max_nodes)
         except (SourceError, yaml.YAMLError, RecursionError):
             return Source(data)
-        return Source(data, positioned.positions, positioned.key_positions)
+        return Source(data, positioned.positions, positioned.key_positions, positioned.spans)
     return _parse_yaml(text, max_nodes)
 
 
-def _reject_constant(name: str) -> float:
-    raise ValueError(f"{name} is not a number JSON allows")
+_TOO_DEEP = "document is nested too deeply"
+
+
+class _DuplicateKey(ValueError):
+    pass
+
+
+def _json_object(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in out:
+            raise _DuplicateKey(f"duplicate key {key!r}")
+        out[key] = value
+    return out
 
 
 def _parse_yaml(text: str, max_nodes: int) -> Source:
@@ -183,6 +217,8 @@ def _parse_yaml(text: str, max_nodes: int) -> Source:
             raise SourceError(message, line, col) from None
         except yaml.YAMLError as err:
             raise SourceError(str(err).splitlines()[0], 1, 1) from None
+        except RecursionError:
+            raise SourceError(_TOO_DEEP, 1, 1) from None
         if node is None:
             return Source(None)
         walker = _Walker(loader, max_nodes)
@@ -192,6 +228,8 @@ def _parse_yaml(text: str, max_nodes: int) -> Source:
             mark = err.problem_mark
             line, col = (mark.line + 1, mark.column + 1) if mark else (1, 1)
             raise SourceError(err.problem or "cannot read value", line, col) from None
-        return Source(data, walker.positions, walker.key_positions)
+        except RecursionError:
+            raise SourceError(_TOO_DEEP, 1, 1) from None
+        return Source(data, walker.positions, walker.key_positions, walker.spans)
     finally:
         loader.dispose()

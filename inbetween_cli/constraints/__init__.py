@@ -1,0 +1,1 @@
+"""Constraints: expansion into primitive parts, the association-criteria checker, detection."""

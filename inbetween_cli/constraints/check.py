@@ -1,0 +1,545 @@
+"""The association-criteria checker (avoidance) and per-frame detection.
+
+For every primitive part (see :mod:`.parts`) four criteria decide whether the
+inbetweening theorem (thesis §5.6, THEORY.md §4) guarantees it:
+
+1. ``linear``: it is a linear map equality ``A x = b`` of the CVs; affine (``b ≠ 0``)
+   only counts when every frame's weights sum to one (extension A, checked
+   numerically); angle and distance count when their restricted forms hold at
+   every key.
+2. ``keys``: it holds at every key of the curves involved, within tolerance.
+3. ``conformity``: the curves involved are interpolated with the same weights
+   (extension B: only the support matters, and all CVs of a curve share its track).
+4. ``unique``: each involved interpolation is linear in the data (superposition on
+   random data) and unique (condition number of a global system), judged by what it
+   does, not by its name (extension C).
+
+Detection measures every part's residual on every output frame and at extra sample
+times between frames, vectorized over times; guaranteed parts are measured too.
+
+Verdicts: ``guaranteed`` (all four hold), ``observed`` (not guaranteed but within
+tolerance on every frame and sample), ``violated``, ``broken-at-keys``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from math import degrees as to_degrees
+from math import radians
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..geom import shapes, trajectory
+from ..geom.linmap import support
+from ..geom.trajectory import Track
+from ..render.build import flatten
+from ..timeline import Rig
+from .parts import ConstraintSpec, Part, Where
+
+Array = NDArray[np.float64]
+
+VERDICTS = ("guaranteed", "observed", "violated", "broken-at-keys")
+CRITERIA = ("linear", "keys", "conformity", "unique")
+#: Two curves' weights agree when they differ by less than this (weights are O(1)).
+CONFORMITY_EPS = 1e-12
+#: Superposition error, relative to the data, below which a method counts as linear.
+LINEARITY_EPS = 1e-9
+#: A global system with a larger condition number is treated as singular: solving
+#: it loses more than 10 of the 16 significant digits.
+MAX_CONDITION = 1e10
+#: Points sampled per segment to measure inclusion.
+INCLUSION_SAMPLES = 16
+
+
+@dataclass(frozen=True)
+class Criterion:
+    """One criterion's outcome and a reason a user can act on."""
+
+    ok: bool
+    reason: str
+
+
+@dataclass(frozen=True)
+class PartResult:
+    """Checker and detection outcome of one primitive part.
+
+    ``frame_residuals`` (F,) and ``positions`` (F, 2) or ``None`` are per output frame,
+    for the overlay.
+    """
+
+    label: str
+    kind: str
+    verdict: str
+    criteria: dict[str, Criterion]
+    tolerance: float
+    unit: str
+    max_residual: float
+    worst_t: float
+    worst_frame: int
+    worst_key_t: float
+    worst_key_residual: float
+    frame_residuals: Array
+    positions: Array | None
+
+
+@dataclass(frozen=True)
+class ConstraintResult:
+    """One constraint: its parts and the worst of their verdicts."""
+
+    index: int
+    name: str
+    kind: str
+    verdict: str
+    parts: tuple[PartResult, ...]
+
+    @property
+    def worst(self) -> PartResult:
+        """The part with the largest residual relative to its tolerance."""
+        return max(self.parts, key=lambda p: (VERDICTS.index(p.verdict), p.max_residual / p.tolerance))
+
+
+def combine(verdicts: list[str]) -> str:
+    """The worst verdict: broken-at-keys > violated > observed > guaranteed."""
+    return max(verdicts, key=VERDICTS.index) if verdicts else "guaranteed"
+
+
+def sample_times(frame_times: Array, samples: int) -> Array:
+    """``samples`` equally spaced times strictly between consecutive distinct drawings."""
+    distinct = np.unique(frame_times)
+    if samples <= 0 or distinct.shape[0] < 2:
+        return np.zeros(0)
+    frac = np.arange(1, samples + 1) / (samples + 1)
+    lo, hi = distinct[:-1, None], distinct[1:, None]
+    return (lo + (hi - lo) * frac).reshape(-1)
+
+
+def _fmt(x: float) -> str:
+    return f"{x:.3g}"
+
+
+def _t(t: float) -> str:
+    return f"t={t:g}"
+
+
+class Checker:
+    """Checks and measures the constraints of one compiled scene.
+
+    Parameters
+    ----------
+    rig : Rig
+    frames : ndarray of int, shape (F,)
+        Output frame numbers.
+    frame_times : ndarray, shape (F,)
+        Drawing time of each output frame.
+    samples : int
+        Extra times measured between consecutive drawings.
+    scale_floor : float
+        Derivative magnitudes below this count as zero (relative residuals).
+    """
+
+    def __init__(
+        self,
+        rig: Rig,
+        frames: NDArray[np.int64],
+        frame_times: Array,
+        samples: int = 3,
+        scale_floor: float = 1e-9,
+    ) -> None:
+        self.rig = rig
+        self.frames = np.asarray(frames, dtype=np.int64)
+        self.frame_times = np.asarray(frame_times, dtype=np.float64)
+        self.extra = sample_times(self.frame_times, samples)
+        key_times = sorted({t for c in rig.curves.values() for t in c.track.times})
+        self.key_times = np.array(key_times, dtype=np.float64)
+        self.times = np.concatenate([self.frame_times, self.extra, self.key_times])
+        self.n_frames, self.n_extra = self.frame_times.shape[0], self.extra.shape[0]
+        self.cvs = rig.cvs(self.times)
+        self.scale_floor = scale_floor
+        self._weights: dict[tuple[Track, tuple[float, ...]], Array] = {}
+        lo = (
+            float(min(self.frame_times.min(), self.key_times.min()))
+            if self.frame_times.size
+            else float(self.key_times.min())
+        )
+        hi = (
+            float(max(self.frame_times.max(), self.key_times.max()))
+            if self.frame_times.size
+            else float(self.key_times.max())
+        )
+        self.probe = np.unique(
+            np.concatenate([self.frame_times, self.extra, self.key_times, np.linspace(lo, hi, 97)])
+        )
+
+    def frame_showing(self, t: float) -> int:
+        """The last output frame whose drawing time is at or before ``t``."""
+        before = self.frame_times <= t
+        if not before.any():
+            return int(self.frames[0])
+        return int(self.frames[np.flatnonzero(before)[np.argmax(self.frame_times[before])]])
+
+    # --- evaluation --------------------------------------------------------------------
+
+    def side(self, where: Where, order: int, idx: slice | Array) -> Array:
+        """Point (order 0) or derivative of ``where`` at ``self.times[idx]``; (m, dim)."""
+        t = self.times[idx]
+        basis = self.rig.curves[where.curve].basis
+        cvs = self.cvs[where.curve][idx]
+        if where.moving is None:
+            row = basis.matrix(np.array([where.seg]), np.array([where.local]), order)[0]
+            return np.einsum("n,mnd->md", row, cvs)
+        return np.einsum("mn,mnd->md", where.rows(basis, t, order), cvs)
+
+    def key_index(self, curves: tuple[str, ...]) -> Array:
+        """Indices into ``self.times`` of the union of the curves' key times."""
+        wanted = sorted({t for name in curves for t in self.rig.curves[name].track.times})
+        base = self.n_frames + self.n_extra
+        return base + np.searchsorted(self.key_times, wanted)
+
+    def first_key(self, part: Part) -> Array:
+        """Index (length-1 array) of the earliest key time of the part's curves."""
+        return self.key_index(part.curves)[:1]
+
+    # --- part parameters inferred from the first key -------------------------------------
+
+    def sigma(self, part: Part) -> float:
+        """``σ`` of a derivative part: given, or least squares at the first key."""
+        if part.scale is not None:
+            return float(part.scale)
+        i = self.first_key(part)
+        ea = self.side(part.a, part.order, i)[0]  # type: ignore[arg-type]
+        eb = self._mapped(part, self.side(part.b, part.order, i))[0]  # type: ignore[arg-type]
+        denom = float(eb @ eb)
+        return float(ea @ eb) / denom if denom > 0 else 1.0
+
+    def _mapped(self, part: Part, eb: Array) -> Array:
+        if part.matrix is None:
+            return eb
+        return eb @ np.array(part.matrix).T
+
+    # --- residuals ---------------------------------------------------------------------
+
+    def residual(self, part: Part, idx: slice | Array, params: dict[str, object]) -> Array:
+        """Residual of ``part`` at ``self.times[idx]``; shape (m,), in ``part.unit``."""
+        kind = part.kind
+        if kind == "point":
+            ea = self.side(part.a, 0, idx)  # type: ignore[arg-type]
+            target = self._mapped(part, self.side(part.b, 0, idx))  # type: ignore[arg-type]
+            if part.offset is not None:
+                target = target + np.array(part.offset)
+            return np.linalg.norm(ea - target, axis=1)
+        if kind == "derivative":
+            ea = self.side(part.a, part.order, idx)  # type: ignore[arg-type]
+            eb = float(params["sigma"]) * self._mapped(part, self.side(part.b, part.order, idx))  # type: ignore[arg-type]
+            size = np.maximum(
+                np.maximum(np.linalg.norm(ea, axis=1), np.linalg.norm(eb, axis=1)), self.scale_floor
+            )
+            return np.linalg.norm(ea - eb, axis=1) / size
+        if kind == "angle":
+            ea = self.side(part.a, 1, idx)  # type: ignore[arg-type]
+            eb = self.side(part.b, 1, idx)  # type: ignore[arg-type]
+            angle = shapes.unsigned_angle(ea, eb)
+            return np.nan_to_num(np.abs(angle - radians(float(part.degrees))), nan=np.pi)  # type: ignore[arg-type]
+        if kind == "distance":
+            gap = np.linalg.norm(self.side(part.a, 0, idx) - self.side(part.b, 0, idx), axis=1)  # type: ignore[arg-type]
+            return np.abs(gap - float(params["value"]))  # type: ignore[arg-type]
+        if kind == "area":
+            rig = self.rig.curves[part.curve]  # type: ignore[index]
+            area = np.abs(shapes.signed_area(rig.basis, self.cvs[part.curve][idx]))  # type: ignore[index]
+            target = float(params["value"])  # type: ignore[arg-type]
+            return np.abs(area - target) / max(target, 1e-300)
+        if kind in ("inside", "outside"):
+            return self._inclusion(part, idx)
+        raise ValueError(kind)  # pragma: no cover
+
+    def _outline(self, name: str, cvs: Array, per_segment: int) -> Array:
+        basis = self.rig.curves[name].basis
+        u = np.linspace(0.0, basis.segments, basis.segments * per_segment + 1)
+        return np.einsum("qn,mnd->mqd", basis.at(u), cvs[..., :2])
+
+    def _inclusion(self, part: Part, idx: slice | Array) -> Array:
+        pts = self._outline(part.curve, self.cvs[part.curve][idx], INCLUSION_SAMPLES)  # type: ignore[arg-type, index]
+        of_rig = self.rig.curves[part.of]  # type: ignore[index]
+        pieces = np.einsum("rn,mnd->mrd", of_rig.basis.bezier_pieces, self.cvs[part.of][idx][..., :2])  # type: ignore[index]
+        d1 = of_rig.basis.degree + 1
+        out = np.empty(pts.shape[0])
+        for i in range(pts.shape[0]):  # one polygon per frame; points vectorized
+            polygon = flatten(pieces[i].reshape(-1, d1, 2), 0.05)[:-1]
+            out[i] = shapes.penetration(pts[i], polygon, part.kind == "inside")
+        return out
+
+    # --- criteria ----------------------------------------------------------------------
+
+    def measured_weights(self, track: Track) -> Array:
+        """What the method does to unit data: ``interpolate(track, I)`` at the probe times."""
+        key = (track, tuple(self.probe.tolist()))
+        if key not in self._weights:
+            k = len(track.times)
+            self._weights[key] = trajectory.interpolate(track, np.eye(k), self.probe)
+        return self._weights[key]
+
+    def linearity(self, name: str) -> Criterion:
+        """Criterion 4 for one curve's track."""
+        track = self.rig.curves[name].track
+        rng = np.random.default_rng(1989)
+        k = len(track.times)
+        x, y = rng.normal(size=(k, 4)), rng.normal(size=(k, 4))
+        alpha, beta = 0.7, -1.3
+        lhs = trajectory.interpolate(track, alpha * x + beta * y, self.probe)
+        rhs = alpha * trajectory.interpolate(track, x, self.probe) + beta * trajectory.interpolate(
+            track, y, self.probe
+        )
+        error = float(np.max(np.abs(lhs - rhs))) if lhs.size else 0.0
+        if not np.isfinite(error) or error > LINEARITY_EPS:
+            return Criterion(
+                False,
+                f"{name} uses {track.method}: superposition on random data fails by {_fmt(error)}, so its trajectories are not linear in the data",
+            )
+        cond = trajectory.condition_number(track)
+        if cond > MAX_CONDITION:
+            return Criterion(
+                False,
+                f"{name} uses {track.method}: its global system is ill-conditioned (condition number {_fmt(cond)} > {_fmt(MAX_CONDITION)}); keys too close in time",
+            )
+        extra = f", condition number {_fmt(cond)}" if track.method == "natural" else ""
+        return Criterion(
+            True,
+            f"{name} uses {track.method}: linear in the data (superposition error {_fmt(error)}) and unique{extra}",
+        )
+
+    def conformity(self, part: Part) -> Criterion:
+        """Criterion 3: equal weights for the curves involved."""
+        names = part.curves
+        if len(names) == 1:
+            return Criterion(True, f"one curve ({names[0]}): its CVs share one trajectory")
+        tracks = [self.rig.curves[n].track for n in names]
+        union = sorted({t for tr in tracks for t in tr.times})
+        expanded = []
+        for tr in tracks:
+            w = self.measured_weights(tr)
+            full = np.zeros((w.shape[0], len(union)))
+            full[:, [union.index(t) for t in tr.times]] = w
+            expanded.append(full)
+        diff = max(float(np.max(np.abs(e - expanded[0]))) for e in expanded[1:])
+        sup = self._support_text(part)
+        if diff <= CONFORMITY_EPS:
+            return Criterion(
+                True, f"{' and '.join(names)} interpolate their CVs with the same weights (support: {sup})"
+            )
+        reasons = []
+        for other in names[1:]:
+            reasons += track_differences(
+                names[0], self.rig.curves[names[0]].track, other, self.rig.curves[other].track
+            )
+        if not reasons:
+            reasons = [f"their weights differ by up to {_fmt(diff)}"]
+        return Criterion(False, "; ".join(reasons) + f" (support: {sup})")
+
+    def _support_text(self, part: Part) -> str:
+        out = []
+        for w, order in ((part.a, part.order), (part.b, part.order)):
+            if w is None:
+                continue
+            basis = self.rig.curves[w.curve].basis
+            t0 = np.array([self.rig.curves[w.curve].track.times[0]])
+            idx = support(w.rows(basis, t0, order)[0])
+            out.append(f"{w.curve} CVs {', '.join(str(i) for i in idx)}")
+        if not out:
+            return ", ".join(f"all CVs of {n}" for n in part.curves)
+        return "; ".join(out)
+
+    def linear_criterion(self, part: Part, params: dict[str, object]) -> Criterion:
+        """Criterion 1."""
+        if part.moving:
+            moving = next(w for w in (part.a, part.b) if w is not None and w.moving is not None)
+            return Criterion(
+                False,
+                f"the parameter of {moving.curve} moves between keys {moving.text.split(' at ', 1)[1]}: not one fixed linear map (thesis eq. B.1)",
+            )
+        if part.kind == "area":
+            return Criterion(False, "an area is quadratic in the CVs, not a linear map (thesis §4.11)")
+        if part.kind in ("inside", "outside"):
+            return Criterion(
+                False,
+                "inclusion is an inequality over every point of the curve, not a linear map (thesis §4.9)",
+            )
+        keys = self.key_index(part.curves)
+        if part.kind == "angle":
+            dim = self.rig.curves[part.a.curve].dim  # type: ignore[union-attr]
+            if dim != 2:
+                return Criterion(
+                    False,
+                    "an angle between 3D tangents is not a linear map; only the 2D restricted form a' = σ·Rot(φ)·b' is checked",
+                )
+            ea = self.side(part.a, 1, keys)  # type: ignore[arg-type]
+            eb = self.side(part.b, 1, keys)  # type: ignore[arg-type]
+            phi, sigma = float(params["phi"]), float(params["sigma"])  # type: ignore[arg-type]
+            target = sigma * eb @ shapes.rotation(phi).T
+            size = np.maximum(
+                np.maximum(np.linalg.norm(ea, axis=1), np.linalg.norm(target, axis=1)), self.scale_floor
+            )
+            r = np.linalg.norm(ea - target, axis=1) / size
+            worst = int(np.argmax(r))
+            form = f"a' = σ·Rot(φ)·b' with σ={_fmt(sigma)}, φ={_fmt(to_degrees(phi))}° from the first key"
+            if r[worst] <= part.tolerance:
+                return Criterion(True, f"restricted form {form} holds at every key: a linear map")
+            return Criterion(
+                False,
+                f"an angle is not a linear map, and its restricted form {form} fails at {_t(self.times[keys][worst])} (rotation or magnitude ratio changes; relative error {_fmt(r[worst])})",
+            )
+        if part.kind == "distance":
+            gap = self.side(part.a, 0, keys) - self.side(part.b, 0, keys)  # type: ignore[arg-type]
+            tau = np.asarray(params["offset"])
+            r = np.linalg.norm(gap - tau, axis=1)
+            worst = int(np.argmax(r))
+            shown = ", ".join(_fmt(v) for v in tau)
+            if r[worst] <= part.tolerance:
+                return self._affine(
+                    part, f"restricted form a = b + τ with τ = ({shown}) holds at every key: an affine map"
+                )
+            return Criterion(
+                False,
+                f"a distance is not a linear map, and its restricted form a = b + τ (τ = ({shown}) from the first key) fails at {_t(self.times[keys][worst])} by {_fmt(r[worst])}: the offset vector changes",
+            )
+        if part.offset is not None and any(v != 0 for v in part.offset):
+            return self._affine(part, "a transform with translation: an affine map A x = b, b ≠ 0")
+        what = (
+            "point equality"
+            if part.kind == "point"
+            else ("tangent equality" if part.order == 1 else f"equality of derivatives of order {part.order}")
+        )
+        return Criterion(True, f"{what} at fixed parameters is a linear map of the CVs (A x = 0)")
+
+    def _affine(self, part: Part, text: str) -> Criterion:
+        worst, name = 0.0, ""
+        for n in part.curves:
+            w = self.measured_weights(self.rig.curves[n].track)
+            dev = float(np.max(np.abs(w.sum(axis=1) - 1.0))) if w.size else 0.0
+            if dev > worst or not name:
+                worst, name = dev, n
+        if worst <= CONFORMITY_EPS:
+            return Criterion(True, f"{text}; every frame's weights sum to one (within {_fmt(worst)})")
+        return Criterion(
+            False,
+            f"{text}, but the weights of {name} do not sum to one (off by {_fmt(worst)}), so the offset is not kept (extension A)",
+        )
+
+    # --- putting it together -----------------------------------------------------------
+
+    def params(self, part: Part) -> dict[str, object]:
+        """Quantities inferred from the first key: σ, rotation φ, offset τ, value δ or A₀."""
+        i = self.first_key(part)
+        out: dict[str, object] = {}
+        if part.kind == "derivative":
+            out["sigma"] = self.sigma(part)
+        elif part.kind == "angle":
+            ea, eb = self.side(part.a, 1, i), self.side(part.b, 1, i)  # type: ignore[arg-type]
+            if ea.shape[1] == 2:
+                out["phi"] = float(shapes.signed_angle(ea, eb)[0])
+            nb = float(np.linalg.norm(eb))
+            out["sigma"] = float(np.linalg.norm(ea)) / nb if nb > 0 else 1.0
+        elif part.kind == "distance":
+            gap = (self.side(part.a, 0, i) - self.side(part.b, 0, i))[0]  # type: ignore[arg-type]
+            length = float(np.linalg.norm(gap))
+            value = float(part.value) if part.value is not None else length
+            out["value"] = value
+            out["offset"] = gap if part.value is None or length == 0 else gap * (value / length)
+        elif part.kind == "area":
+            if part.value is not None:
+                out["value"] = float(part.value)
+            else:
+                out["value"] = float(
+                    abs(shapes.signed_area(self.rig.curves[part.curve].basis, self.cvs[part.curve][i])[0])
+                )  # type: ignore[index]
+        return out
+
+    def check_part(self, part: Part) -> PartResult:
+        """All four criteria, detection and the verdict of one part."""
+        params = self.params(part)
+        keys = self.key_index(part.curves)
+        key_res = self.residual(part, keys, params)
+        kw = int(np.argmax(key_res))
+        key_ok = bool(key_res[kw] <= part.tolerance)
+        t_key = float(self.times[keys][kw])
+        if key_ok:
+            keys_c = Criterion(
+                True,
+                f"holds at every key of {', '.join(part.curves)} (worst {_t(t_key)}: {_fmt(key_res[kw])} {part.unit})",
+            )
+        else:
+            keys_c = Criterion(
+                False,
+                f"fails at the key {_t(t_key)}: residual {_fmt(key_res[kw])} {part.unit} > tolerance {_fmt(part.tolerance)}",
+            )
+        unique = [self.linearity(n) for n in part.curves]
+        bad = [c for c in unique if not c.ok]
+        criteria = {
+            "linear": self.linear_criterion(part, params),
+            "keys": keys_c,
+            "conformity": self.conformity(part),
+            "unique": bad[0] if bad else Criterion(True, "; ".join(c.reason for c in unique)),
+        }
+        span = slice(0, self.n_frames + self.n_extra)
+        res = self.residual(part, span, params) if self.n_frames else np.zeros(0)
+        max_res, worst_t, worst_frame = 0.0, t_key, int(self.frames[0]) if self.n_frames else 0
+        if res.size:
+            w = int(np.argmax(res))
+            max_res, worst_t = float(res[w]), float(self.times[w])
+            worst_frame = int(self.frames[w]) if w < self.n_frames else self.frame_showing(worst_t)
+        within = max_res <= part.tolerance
+        if not key_ok:
+            verdict = "broken-at-keys"
+        elif all(c.ok for c in criteria.values()) and within:
+            verdict = "guaranteed"
+        elif within:
+            verdict = "observed"
+        else:
+            verdict = "violated"
+        positions = None
+        if part.a is not None:
+            positions = self.side(part.a, 0, slice(0, self.n_frames))[:, :2]
+        return PartResult(
+            part.label,
+            part.kind,
+            verdict,
+            criteria,
+            part.tolerance,
+            part.unit,
+            max_res,
+            worst_t,
+            worst_frame,
+            t_key,
+            float(key_res[kw]),
+            res[: self.n_frames],
+            positions,
+        )
+
+    def check(self, spec: ConstraintSpec) -> ConstraintResult:
+        """Check every part of a constraint."""
+        results = tuple(self.check_part(p) for p in spec.parts)
+        return ConstraintResult(
+            spec.index, spec.name, spec.kind, combine([r.verdict for r in results]), results
+        )
+
+
+def track_differences(a: str, ta: Track, b: str, tb: Track) -> list[str]:
+    """Why two tracks differ, in words a user can act on."""
+    out = []
+    if ta.method != tb.method:
+        out.append(f"{a} uses {ta.method}, {b} uses {tb.method}")
+    if ta.ends != tb.ends:
+        out.append(f"{a} has {ta.ends} ends, {b} has {tb.ends} ends")
+    sa, sb = set(ta.times), set(tb.times)
+    for t in sorted(sa - sb):
+        out.append(f"{a} has a key at t={t:g} that {b} lacks")
+    for t in sorted(sb - sa):
+        out.append(f"{b} has a key at t={t:g} that {a} lacks")
+    for name in ("tension", "continuity", "bias", "ease_in", "ease_out"):
+        pa, pb = ta.param(name), tb.param(name)
+        for t in sorted(sa & sb):
+            va, vb = pa[ta.times.index(t)], pb[tb.times.index(t)]
+            if va != vb:
+                out.append(
+                    f"{a} and {b} have different {name.replace('_', '-')} at t={t:g} ({va:g} vs {vb:g})"
+                )
+    return out

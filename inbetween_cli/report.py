@@ -1,0 +1,201 @@
+"""The constraint report: a pydantic model (``schemas/report.schema.json``), JSON and Markdown.
+
+Built from :class:`~.constraints.check.ConstraintResult` objects; no I/O here.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from .constraints.check import CRITERIA, ConstraintResult, PartResult
+
+Verdict = Literal["guaranteed", "observed", "violated", "broken-at-keys"]
+
+
+class _Out(BaseModel):
+    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+
+
+class CriterionReport(_Out):
+    """One association criterion: pass or fail, and why."""
+
+    ok: bool
+    reason: str
+
+
+class KeyReport(_Out):
+    """The key where the residual is largest."""
+
+    t: float
+    residual: float
+
+
+class PartReport(_Out):
+    """A primitive part of a constraint."""
+
+    label: str
+    kind: str
+    verdict: Verdict
+    criteria: dict[str, CriterionReport] = Field(description="linear, keys, conformity, unique.")
+    max_residual: float = Field(description="Largest residual over frames and samples.")
+    worst_frame: int
+    worst_t: float = Field(description="Time of the largest residual (a frame or a sample).")
+    worst_key: KeyReport
+    tolerance: float
+    unit: str
+
+
+class ConstraintReport(_Out):
+    """One constraint of the scene; figures are those of its worst part."""
+
+    name: str
+    kind: str
+    verdict: Verdict
+    max_residual: float
+    worst_frame: int
+    worst_t: float
+    tolerance: float
+    unit: str
+    parts: list[PartReport]
+
+
+class Summary(_Out):
+    """Counts of verdicts."""
+
+    total: int
+    guaranteed: int
+    observed: int
+    violated: int
+    broken_at_keys: int = Field(alias="broken-at-keys")
+
+
+class Report(_Out):
+    """``report.json``: every constraint's verdict, criteria and measured residuals."""
+
+    model_config = ConfigDict(
+        title="inbetween constraint report", json_schema_extra={"$id": "report.schema.json"}
+    )
+
+    inbetween_report: Literal[1] = 1
+    scene: str
+    frames: tuple[int, int] = Field(description="First and last frame measured.")
+    samples: int = Field(description="Extra times measured between consecutive drawings.")
+    summary: Summary
+    constraints: list[ConstraintReport]
+
+
+def part_report(p: PartResult) -> PartReport:
+    """Report of one part."""
+    return PartReport(
+        label=p.label,
+        kind=p.kind,
+        verdict=p.verdict,  # type: ignore[arg-type]
+        criteria={k: CriterionReport(ok=p.criteria[k].ok, reason=p.criteria[k].reason) for k in CRITERIA},
+        max_residual=p.max_residual,
+        worst_frame=p.worst_frame,
+        worst_t=p.worst_t,
+        worst_key=KeyReport(t=p.worst_key_t, residual=p.worst_key_residual),
+        tolerance=p.tolerance,
+        unit=p.unit,
+    )
+
+
+def summarize(verdicts: list[str]) -> Summary:
+    """Counts of each verdict."""
+    return Summary(
+        total=len(verdicts),
+        guaranteed=verdicts.count("guaranteed"),
+        observed=verdicts.count("observed"),
+        violated=verdicts.count("violated"),
+        broken_at_keys=verdicts.count("broken-at-keys"),
+    )
+
+
+def build_report(
+    scene: str, frames: tuple[int, int], samples: int, results: list[ConstraintResult]
+) -> Report:
+    """The report of a checked scene."""
+    constraints = []
+    for r in results:
+        worst = r.worst
+        constraints.append(
+            ConstraintReport(
+                name=r.name,
+                kind=r.kind,
+                verdict=r.verdict,  # type: ignore[arg-type]
+                max_residual=worst.max_residual,
+                worst_frame=worst.worst_frame,
+                worst_t=worst.worst_t,
+                tolerance=worst.tolerance,
+                unit=worst.unit,
+                parts=[part_report(p) for p in r.parts],
+            )
+        )
+    return Report(
+        scene=scene,
+        frames=frames,
+        samples=samples,
+        summary=summarize([c.verdict for c in constraints]),
+        constraints=constraints,
+    )
+
+
+def to_json(report: Report) -> str:
+    """``report.json`` text (stable key order, one trailing newline)."""
+    return json.dumps(report.model_dump(mode="json", by_alias=True), indent=2, ensure_ascii=False) + "\n"
+
+
+def summary_line(s: Summary) -> str:
+    """``3 constraints: 1 guaranteed, 1 observed, 1 violated, 0 broken-at-keys``."""
+    noun = "constraint" if s.total == 1 else "constraints"
+    return f"{s.total} {noun}: {s.guaranteed} guaranteed, {s.observed} observed, {s.violated} violated, {s.broken_at_keys} broken-at-keys"
+
+
+def _g(x: float) -> str:
+    return f"{x:.3g}"
+
+
+def first_failure(p: PartReport) -> str | None:
+    """The reason of the first failing criterion, if any."""
+    for name in CRITERIA:
+        c = p.criteria[name]
+        if not c.ok:
+            return f"{name}: {c.reason}"
+    return None
+
+
+def to_markdown(report: Report) -> str:
+    """``report.md``: a summary table, then every constraint with its parts and criteria."""
+    lines = [
+        f"# Constraint report: {report.scene}",
+        "",
+        f"Frames {report.frames[0]}–{report.frames[1]}, {report.samples} extra samples between drawings.",
+        "",
+        f"**{summary_line(report.summary)}**",
+        "",
+    ]
+    if report.constraints:
+        lines += [
+            "| constraint | kind | verdict | max residual | worst frame | tolerance |",
+            "|---|---|---|---|---|---|",
+        ]
+        for c in report.constraints:
+            lines.append(
+                f"| {c.name} | {c.kind} | {c.verdict} | {_g(c.max_residual)} {c.unit} | {c.worst_frame} | {_g(c.tolerance)} |"
+            )
+        lines.append("")
+    for c in report.constraints:
+        lines += [f"## {c.name} ({c.kind}): {c.verdict}", ""]
+        for p in c.parts:
+            lines.append(
+                f"- **{p.label}**: {p.verdict}; max {_g(p.max_residual)} {p.unit} at frame {p.worst_frame} "
+                f"(t={p.worst_t:g}); worst key t={p.worst_key.t:g}: {_g(p.worst_key.residual)}; tolerance {_g(p.tolerance)}"
+            )
+            for name in CRITERIA:
+                crit = p.criteria[name]
+                lines.append(f"  - {'pass' if crit.ok else 'FAIL'} {name}: {crit.reason}")
+        lines.append("")
+    return "\n".join(lines).rstrip() + "\n"
