@@ -299,7 +299,8 @@ def snap(scene: str, out_file: str | None, in_place: bool, force: bool, quiet: b
 @click.option("--report", "which", flag_value="report", help="The report.json schema instead.")
 def schema(which: str | None) -> None:
     """Print the scene file's JSON Schema (or, with --report, report.json's)."""
-    from .scene.schema import report_schema_text, scene_schema_text
+    from .report import report_schema_text
+    from .scene.schema import scene_schema_text
 
     click.echo(report_schema_text() if which == "report" else scene_schema_text(), nl=False)
 

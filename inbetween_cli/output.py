@@ -26,6 +26,16 @@ def describe(err: OSError, path: str) -> str:
     return f"{path}: cannot write: {reason}"
 
 
+def _mode(path: str) -> int:
+    """An existing file's permissions, else the default for new files (0666 less umask)."""
+    try:
+        return os.stat(path).st_mode & 0o7777
+    except OSError:
+        mask = os.umask(0o022)
+        os.umask(mask)
+        return 0o666 & ~mask
+
+
 def write_atomic(path: str, data: bytes) -> None:
     """Write ``data`` to ``path`` so that ``path`` is either absent, old or complete."""
     folder = os.path.dirname(path) or "."
@@ -34,6 +44,7 @@ def write_atomic(path: str, data: bytes) -> None:
         fd, tmp = tempfile.mkstemp(prefix=".inbetween-", suffix=".tmp", dir=folder)
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
+        os.chmod(tmp, _mode(path))  # mkstemp makes 0600; give the mode open() would
         os.replace(tmp, path)
         tmp = None
     except OSError as err:

@@ -199,3 +199,10 @@ def to_markdown(report: Report) -> str:
                 lines.append(f"  - {'pass' if crit.ok else 'FAIL'} {name}: {crit.reason}")
         lines.append("")
     return "\n".join(lines).rstrip() + "\n"
+
+
+def report_schema_text() -> str:
+    """``report.json``'s JSON Schema as stable, indented text (``make schemas``)."""
+    schema = Report.model_json_schema(by_alias=True)
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    return json.dumps(schema, indent=2, sort_keys=True, ensure_ascii=False) + "\n"

@@ -31,9 +31,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..geom import shapes, trajectory
+from ..geom.bezier import flatten
 from ..geom.linmap import support
 from ..geom.trajectory import Track
-from ..render.build import flatten
 from ..timeline import Rig
 from .parts import ConstraintSpec, Part, Where
 

@@ -128,3 +128,34 @@ def de_casteljau(nodes: Array, s: float) -> Array:
     while pts.shape[0] > 1:
         pts = (1.0 - s) * pts[:-1] + s * pts[1:]
     return pts[0]
+
+
+#: Most line segments per Bézier piece when flattening.
+MAX_FLAT_STEPS = 1024
+
+
+def flatten(pieces: Array, tolerance: float) -> Array:
+    """Flatten Bézier pieces into a polyline within ``tolerance``.
+
+    A chord of a parameter interval of length ``h`` deviates from a ``C²`` curve by at
+    most ``h² max|C''| / 8``; for a degree-``d`` Bézier ``max|C''| <= d (d-1)
+    max|Δ²b|`` (convex hull of the second-difference polygon). All pieces use the
+    largest step count ``N = ceil(sqrt(d (d-1) max|Δ²b| / (8 tol)))``.
+
+    Parameters
+    ----------
+    pieces : ndarray, shape (S, d + 1, 2)
+
+    Returns
+    -------
+    ndarray, shape (S N + 1, 2)
+    """
+    segs, d1, _ = pieces.shape
+    d = d1 - 1
+    second = np.diff(pieces, n=2, axis=1)
+    bound = d * (d - 1) * float(np.max(np.linalg.norm(second, axis=2))) if d > 1 else 0.0
+    steps = int(np.clip(np.ceil(np.sqrt(bound / (8 * tolerance))), 1, MAX_FLAT_STEPS))
+    s = np.linspace(0.0, 1.0, steps + 1)[:-1]
+    rows = bernstein(d, s)  # (N, d+1)
+    body = np.einsum("nd,sdk->snk", rows, pieces).reshape(segs * steps, 2)
+    return np.concatenate([body, pieces[-1, -1][None]], axis=0)

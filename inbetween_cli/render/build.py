@@ -15,7 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ..geom import bezier, trajectory
+from ..geom import trajectory
+from ..geom.bezier import flatten
 from ..scene.colors import parse_color
 from ..scene.model import Scene, Style
 from ..timeline import Rig
@@ -26,8 +27,6 @@ Array = NDArray[np.float64]
 #: Largest distance, in scene units (pixels), between a curve of degree > 3 and its
 #: flattened polyline: a tenth of a pixel is below what anti-aliasing shows.
 FLATNESS = 0.1
-#: Most line segments per Bézier piece when flattening.
-MAX_FLAT_STEPS = 1024
 
 
 def path_style(style: Style) -> PathStyle:
@@ -37,33 +36,6 @@ def path_style(style: Style) -> PathStyle:
     if style.width == 0:
         stroke = None
     return PathStyle(stroke, float(style.width), fill)
-
-
-def flatten(pieces: Array, tolerance: float = FLATNESS) -> Array:
-    """Flatten Bézier pieces into a polyline within ``tolerance``.
-
-    A chord of a parameter interval of length ``h`` deviates from a ``C²`` curve by at
-    most ``h² max|C''| / 8``; for a degree-``d`` Bézier ``max|C''| <= d (d-1)
-    max|Δ²b|`` (convex hull of the second-difference polygon). All pieces use the
-    largest step count ``N = ceil(sqrt(d (d-1) max|Δ²b| / (8 tol)))``.
-
-    Parameters
-    ----------
-    pieces : ndarray, shape (S, d + 1, 2)
-
-    Returns
-    -------
-    ndarray, shape (S N + 1, 2)
-    """
-    segs, d1, _ = pieces.shape
-    d = d1 - 1
-    second = np.diff(pieces, n=2, axis=1)
-    bound = d * (d - 1) * float(np.max(np.linalg.norm(second, axis=2))) if d > 1 else 0.0
-    steps = int(np.clip(np.ceil(np.sqrt(bound / (8 * tolerance))), 1, MAX_FLAT_STEPS))
-    s = np.linspace(0.0, 1.0, steps + 1)[:-1]
-    rows = bezier.bernstein(d, s)  # (N, d+1)
-    body = np.einsum("nd,sdk->snk", rows, pieces).reshape(segs * steps, 2)
-    return np.concatenate([body, pieces[-1, -1][None]], axis=0)
 
 
 @dataclass(frozen=True)

@@ -13,11 +13,3 @@ def scene_schema_text() -> str:
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     return json.dumps(schema, indent=2, sort_keys=True, ensure_ascii=False) + "\n"
 
-
-def report_schema_text() -> str:
-    """``report.json``'s JSON Schema as stable, indented text."""
-    from ..report import Report
-
-    schema = Report.model_json_schema(by_alias=True)
-    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
-    return json.dumps(schema, indent=2, sort_keys=True, ensure_ascii=False) + "\n"

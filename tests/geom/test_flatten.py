@@ -53,8 +53,10 @@ def test_flattened_degree5_bezier_within_tolerance(tolerance, scale):
     dense = _dense(pieces, steps)
     on_curve = np.concatenate([dense.reshape(segments, steps + 1, 2)[:, :-1].reshape(-1, 2), pieces[-1, -1:]])
     np.testing.assert_allclose(poly, on_curve, rtol=0, atol=1e-12 * scale)
-    # the whole curve, sampled 40x finer than the polyline, is within tolerance of it
-    curve = _dense(pieces, 40 * steps)
+    # the whole curve, sampled 16 times per chord, is within tolerance of the polyline;
+    # the deviation peaks near mid-chord and is flat there (quadratic in the offset), so the sampled
+    # maximum is the true one to well under 1 %, while the margin observed is ~40 %
+    curve = _dense(pieces, 16 * steps)
     dist = _distance_to_polyline(curve, poly)
     assert dist.max() <= tolerance
     # and the step count is not wildly conservative: a quarter of the steps (16x the

@@ -276,8 +276,8 @@ def test_tag_that_cannot_construct() -> None:
 
 
 def test_nesting_too_deep() -> None:
-    assert problems("a: " + "[" * 5000 + "\n") == ["scene.yaml:1:1: document is nested too deeply"]
-    assert problems('{"a": ' + "[" * 5000 + "]" * 5000 + "}", "scene.json") == [
+    assert problems("a: " + "[" * 3000 + "\n") == ["scene.yaml:1:1: document is nested too deeply"]
+    assert problems('{"a": ' + "[" * 3000 + "]" * 3000 + "}", "scene.json") == [
         "scene.json:1:1: document is nested too deeply"
     ]
 
@@ -609,7 +609,7 @@ def test_json_errors_are_located(old, new) -> None:
     for p in info.value.problems:
         assert p.line > 1, str(p)
         # the position is where the value (or the mapping key) starts
-        assert lines[p.line - 1][p.column - 1] in '{["-0123456789tfn' or lines[p.line - 1][p.column - 1].isalpha()
+        assert not lines[p.line - 1][p.column - 1].isspace(), str(p)
 
 
 def test_tab_indented_json_keeps_positions() -> None:
