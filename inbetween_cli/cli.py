@@ -135,6 +135,10 @@ _strict_option = click.option("--strict", is_flag=True, help="Exit 1 when any co
 @click.option("--overlay", is_flag=True, help="Draw constraint points: green within tolerance, red not.")
 @_samples_option
 @_strict_option
+@click.option(
+    "--force", is_flag=True, help="Overwrite files in DIR this tool did not write (it never deletes any)."
+)
+@click.option("--resume", is_flag=True, help="Only render frames that are missing or whose inputs changed.")
 @click.option("-q", "--quiet", is_flag=True, help="No progress or summary.")
 def render(
     scene: str,
@@ -144,16 +148,20 @@ def render(
     overlay: bool,
     samples: int,
     strict: bool,
+    force: bool,
+    resume: bool,
     quiet: bool,
 ) -> None:
     """Render SCENE's frames into DIR as frame_NNNN.svg / .png, with report.json and report.md.
 
     Exit status 1 when a constraint is violated or broken at the keys (with --strict,
-    also when one is only observed), 2 for invalid input.
+    also when one is only observed), 2 for invalid input or output that cannot be
+    written. Files in DIR that this tool did not write are never overwritten (unless
+    --force) nor deleted.
     """
     first, last = _frames_option(frames)
     formats = _formats_option(fmt)
-    from .pipeline import check, overlay_markers, plan, write_report
+    from .pipeline import check, overlay_markers, plan
     from .pipeline import render as run
     from .scene.load import read_scene
     from .timeline import compile_scene
@@ -169,20 +177,34 @@ def render(
         rig = compile_scene(loaded.scene)
         checked = check(loaded.scene, scene, job, samples, rig)
         markers = overlay_markers(checked.results, job) if overlay else None
+        options: dict[str, Any] = {
+            "markers": markers,
+            "rig": rig,
+            "report": checked.report,
+            "force": force,
+            "resume": resume,
+        }
         if not quiet and sys.stderr.isatty():
             with click.progressbar(
                 length=int(job.frames.shape[0]), label="rendering", file=sys.stderr
             ) as bar:
-                written = run(loaded.scene, out_dir, job, progress=bar.update, markers=markers, rig=rig)
+                result = run(loaded.scene, out_dir, job, progress=bar.update, **options)
         else:
-            written = run(loaded.scene, out_dir, job, markers=markers, rig=rig)
-        written += write_report(out_dir, checked.report)
+            result = run(loaded.scene, out_dir, job, **options)
     except InbetweenError as err:
         _fail(err)
+    except KeyboardInterrupt:
+        click.echo(
+            f"interrupted: the frames finished so far are in {out_dir}; --resume completes them", err=True
+        )
+        sys.exit(130)
     if not quiet:
         for line in _table(checked.report) if checked.report.constraints else []:
             click.echo(line, err=True)
-        click.echo(f"wrote {len(written)} files for {job.frames.shape[0]} frames to {out_dir}", err=True)
+        kept = f", {len(result.skipped)} up to date" if result.skipped else ""
+        click.echo(
+            f"wrote {len(result.written)} files for {job.frames.shape[0]} frames to {out_dir}{kept}", err=True
+        )
     sys.exit(_exit_code(checked.report, strict))
 
 

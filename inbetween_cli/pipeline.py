@@ -7,15 +7,15 @@ No printing here: progress goes to a callback, problems raise
 from __future__ import annotations
 
 import dataclasses
-import os
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
+from . import __version__
 from .constraints.check import Checker, ConstraintResult
 from .constraints.parts import expand
-from .output import ensure_dir, write_atomic
+from .outdir import OutputDir, sha256
 from .render.build import FrameBuilder
 from .render.frame import Frame, Marker
 from .report import Report, build_report, to_json, to_markdown
@@ -100,12 +100,17 @@ def overlay_markers(results: list[ConstraintResult], job: RenderPlan) -> dict[in
     return {f: tuple(m) for f, m in out.items()}
 
 
-def write_report(out_dir: str, report: Report) -> list[str]:
-    """Write ``report.json`` and ``report.md``; returns their names."""
-    ensure_dir(out_dir)
-    write_atomic(os.path.join(out_dir, "report.json"), to_json(report).encode("utf-8"))
-    write_atomic(os.path.join(out_dir, "report.md"), to_markdown(report).encode("utf-8"))
-    return ["report.json", "report.md"]
+def scene_hash(scene: Scene) -> str:
+    """Hash of everything a frame is made from: the scene's content and the tool version."""
+    return sha256(f"inbetween {__version__}\n{scene.model_dump_json()}".encode())
+
+
+@dataclass(frozen=True)
+class RenderResult:
+    """Names of the files written and of those skipped as up to date (``resume``)."""
+
+    written: list[str]
+    skipped: list[str]
 
 
 def render(
@@ -115,20 +120,68 @@ def render(
     progress: Callable[[int], None] | None = None,
     markers: dict[int, tuple[Marker, ...]] | None = None,
     rig: Rig | None = None,
-) -> list[str]:
-    """Render ``job`` into ``out_dir``; returns the names of the files written."""
+    report: Report | None = None,
+    force: bool = False,
+    resume: bool = False,
+) -> RenderResult:
+    """Render ``job`` (and ``report``) into ``out_dir`` under its manifest and lock.
+
+    Raises
+    ------
+    RenderError
+        Foreign files in the way (without ``force``), another render running, or a
+        write that fails; files finished before the failure stay.
+    """
     builder = FrameBuilder(scene, rig or compile_scene(scene))
-    ensure_dir(out_dir)
+    key = scene_hash(scene)
+    overlay = "overlay" if markers else "plain"
+
+    def inputs(name: str) -> str:
+        return sha256(f"{key}\n{name}\n{overlay}".encode())
+
     written: list[str] = []
-    for start in range(0, job.frames.shape[0], BLOCK):
-        block = slice(start, start + BLOCK)
-        for frame in builder.frames(job.frames[block], job.times[block]):
-            if markers:
-                frame = dataclasses.replace(frame, markers=markers.get(frame.number, ()))
-            for fmt in job.formats:
-                name = frame_name(frame.number, fmt)
-                write_atomic(os.path.join(out_dir, name), encode(frame, fmt))
-                written.append(name)
-            if progress:
-                progress(1)
-    return written
+    skipped: list[str] = []
+    with OutputDir(out_dir, key, force) as out:
+        todo: list[int] = []
+        for i, number in enumerate(job.frames):
+            names = [frame_name(int(number), fmt) for fmt in job.formats]
+            if resume and all(out.up_to_date(n, inputs(n)) for n in names):
+                skipped += names
+            else:
+                todo.append(i)
+        report_files = []
+        if report is not None:
+            report_files = [
+                ("report.json", to_json(report).encode("utf-8")),
+                ("report.md", to_markdown(report).encode("utf-8")),
+            ]
+        out.claim(
+            [frame_name(int(job.frames[i]), fmt) for i in todo for fmt in job.formats]
+            + [n for n, _ in report_files]
+        )
+        if progress and skipped:
+            progress(len(job.frames) - len(todo))
+        index = np.array(todo, dtype=np.int64)
+        for start in range(0, index.shape[0], BLOCK):
+            block = index[start : start + BLOCK]
+            out.pending(
+                [
+                    (frame_name(int(job.frames[i]), fmt), inputs(frame_name(int(job.frames[i]), fmt)))
+                    for i in block
+                    for fmt in job.formats
+                ]
+            )
+            for frame in builder.frames(job.frames[block], job.times[block]):
+                if markers:
+                    frame = dataclasses.replace(frame, markers=markers.get(frame.number, ()))
+                for fmt in job.formats:
+                    name = frame_name(frame.number, fmt)
+                    out.write(name, encode(frame, fmt), inputs(name))
+                    written.append(name)
+                if progress:
+                    progress(1)
+            out.flush()
+        for name, data in report_files:
+            out.write(name, data, inputs(name))
+            written.append(name)
+    return RenderResult(written, skipped)

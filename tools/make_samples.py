@@ -430,10 +430,12 @@ curves:
 def gallery() -> str:
     """The text of ``samples/gallery.yaml``."""
     lines = [GALLERY_HEADER.rstrip("\n")]
-    grid = [[320, 0], [320, 540], [640, 540], [640, 0], [960, 0], [960, 180], [0, 180], [0, 360], [960, 360]]
+    # a frame and the cell borders as one path (some edges are traced twice)
+    grid = [[0, 0], [960, 0], [960, 540], [0, 540], [0, 180], [960, 180], [960, 360], [0, 360], [0, 540]]
+    grid += [[320, 540], [320, 0], [640, 0], [640, 540]]
     lines += curve_block(
         "grid",
-        "the cell borders: one open polyline, one key (static)",
+        "the cell borders: one open polyline with a single key (static)",
         ["basis: polyline", 'style: {stroke: "#e4e1d8", width: 2}'],
         [(0, np.array(grid, dtype=np.float64), "")],
     )
@@ -451,8 +453,8 @@ def gallery() -> str:
     )
     shapes = [
         [62, 62, 62, 62, 62, 62, 62, 62],
-        [80, 48, 80, 48, 80, 48, 80, 48],
-        [70, 70, 40, 70, 70, 70, 40, 70],
+        [96, 36, 96, 36, 96, 36, 96, 36],
+        [78, 78, 24, 78, 78, 78, 24, 78],
         [62, 62, 62, 62, 62, 62, 62, 62],
     ]
     lines += curve_block(
@@ -541,12 +543,149 @@ def gallery() -> str:
     lines.append("constraints: []")
     return "\n".join(lines) + "\n"
 
+# --- walk cycle --------------------------------------------------------------------
+
+WALK_CYCLE = 24.0  # frames per cycle (two steps)
+STEP = 100.0  # hip advance per step, px
+GROUND_Y = 420.0
+THIGH = SHIN = 86.0
+
+
+def hip(t: float) -> np.ndarray:
+    """Hip position: constant speed, lowest at each contact, highest at each passing."""
+    return np.array([110.0 + STEP / (WALK_CYCLE / 2) * t, 252.0 + 5.0 * np.cos(2 * np.pi * t / 12)])
+
+
+def ankle(t: float, offset: float) -> tuple[np.ndarray, float]:
+    """Ankle position and swing progress (0 in stance) of a leg with phase ``offset``."""
+    phase = (t / WALK_CYCLE + offset) % 1.0
+    cycle = np.floor(t / WALK_CYCLE + offset)
+    t_strike = (cycle - offset) * WALK_CYCLE  # this cycle's heel strike
+    plant = hip(t_strike)[0] + 0.6 * STEP
+    if phase < 0.6:
+        return np.array([plant, GROUND_Y - 10]), 0.0
+    s = (phase - 0.6) / 0.4
+    ease = s * s * (3 - 2 * s)
+    return np.array([plant + 2 * STEP * ease, GROUND_Y - 10 - 30 * np.sin(np.pi * s)]), s
+
+
+def leg(t: float, offset: float) -> np.ndarray:
+    """Hip, knee, ankle, toe of one leg at time ``t`` (two-link inverse kinematics)."""
+    h = hip(t)
+    a, s = ankle(t, offset)
+    d = a - h
+    dist = min(float(np.linalg.norm(d)), THIGH + SHIN - 0.5)
+    along = (THIGH**2 - SHIN**2 + dist**2) / (2 * dist)
+    up = np.sqrt(max(THIGH**2 - along**2, 0.0))
+    u = d / np.linalg.norm(d)
+    n = np.array([u[1], -u[0]])  # the normal on the walking (+x) side for a downward leg
+    if n[0] < 0:
+        n = -n
+    knee = h + along * u + up * n
+    pitch = np.radians(-25.0 * np.sin(np.pi * s))  # toes lift during the swing
+    foot = np.array([[np.cos(pitch), -np.sin(pitch)], [np.sin(pitch), np.cos(pitch)]]) @ [30.0, 10.0]
+    return np.array([h, knee, a, a + foot])
+
+
+def spine(t: float) -> np.ndarray:
+    """Hip, mid-back, neck: one quadratic B-spline segment leaning into the walk."""
+    h = hip(t)
+    return np.array([h, h + [2, -55], h + [12, -108]])
+
+
+def head(t: float) -> np.ndarray:
+    """Six CVs of a periodic cubic B-spline head above the neck."""
+    c = spine(t)[2] + [10, -34]
+    ang = np.radians(np.arange(6) * 60.0)
+    return c + np.c_[np.cos(ang), np.sin(ang)] * (26 / 0.87)
+
+
+def arm(t: float, offset: float) -> np.ndarray:
+    """Shoulder, elbow, hand of a rubber-hose arm swinging against the same-side leg."""
+    shoulder = spine(t)[2] + [0, 10]
+    swing = np.radians(28.0 * np.cos(2 * np.pi * (t / WALK_CYCLE + offset)))
+    down = np.array([np.sin(swing), np.cos(swing)])
+    elbow = shoulder + 56 * down
+    fore = np.radians(28.0 * np.cos(2 * np.pi * (t / WALK_CYCLE + offset)) + 25.0)
+    hand = elbow + 50 * np.array([np.sin(fore), np.cos(fore)])
+    return np.array([shoulder, elbow, hand])
+
+
+def json_scene(head_fields: dict, curves: dict) -> str:
+    """Hand-readable JSON: one line per key, flow-style CV lists."""
+    import json
+
+    out = ["{"]
+    for k, v in head_fields.items():
+        out.append(f"  {json.dumps(k)}: {json.dumps(v)},")
+    out.append('  "curves": {')
+    names = list(curves)
+    for i, name in enumerate(names):
+        fields, keys = curves[name]
+        out.append(f"    {json.dumps(name)}: {{")
+        for k, v in fields.items():
+            out.append(f"      {json.dumps(k)}: {json.dumps(v)},")
+        out.append('      "keys": [')
+        for j, (t, cvs) in enumerate(keys):
+            comma = "," if j < len(keys) - 1 else ""
+            out.append(f'        {{"t": {t:g}, "cvs": {fmt_cvs(np.round(cvs, 3))}}}{comma}')
+        out.append("      ]")
+        out.append("    }" + ("," if i < len(names) - 1 else ""))
+    out.append("  },")
+    out.append('  "constraints": []')
+    out.append("}")
+    return "\n".join(out) + "\n"
+
+
+def walk_cycle() -> str:
+    """The text of ``samples/walk-cycle.json``."""
+    every = lambda step: [float(t) for t in np.arange(0, 48 + 1e-9, step)]  # noqa: E731
+    far, near = "#8a8f98", "#1f2a3a"
+    curves = {
+        "ground": (
+            {"basis": "polyline", "style": {"stroke": "#6b5b45", "width": 3}},
+            [(0, np.array([[20, GROUND_Y], [620, GROUND_Y]]))],
+        ),
+        "arm_far": (
+            {"basis": "bspline", "degree": 2, "style": {"stroke": far, "width": 5}},
+            [(t, arm(t, 0.0)) for t in every(6)],
+        ),
+        "leg_far": (
+            {"basis": "polyline", "style": {"stroke": far, "width": 6}, "interpolation": {"method": "linear"}},
+            [(t, leg(t, 0.5)) for t in every(3)],
+        ),
+        "spine": (
+            {"basis": "bspline", "degree": 2, "style": {"stroke": near, "width": 7}},
+            [(t, spine(t)) for t in every(6)],
+        ),
+        "head": (
+            {"basis": "bspline", "closed": True, "style": {"stroke": near, "width": 4, "fill": "wheat"}},
+            [(t, head(t)) for t in every(6)],
+        ),
+        "leg_near": (
+            {"basis": "polyline", "style": {"stroke": near, "width": 6}, "interpolation": {"method": "linear"}},
+            [(t, leg(t, 0.0)) for t in every(4)],
+        ),
+        "arm_near": (
+            {"basis": "bspline", "degree": 2, "style": {"stroke": near, "width": 5}},
+            [(t, arm(t, 0.5)) for t in every(6)],
+        ),
+    }
+    head_fields = {
+        "inbetween": 1,
+        "canvas": {"width": 640, "height": 480, "background": "#eef3f7"},
+        "timing": {"fps": 24, "frames": [0, 48], "on": 2},
+        "interpolation": {"method": "catmull-rom", "ends": "natural"},
+    }
+    return json_scene(head_fields, curves)
+
 
 def main() -> None:
     """Write the generated samples."""
     (ROOT / "samples" / "mickey.yaml").write_text(mickey(), encoding="utf-8")
     (ROOT / "samples" / "bouncing-ball.yaml").write_text(bouncing_ball(), encoding="utf-8")
     (ROOT / "samples" / "gallery.yaml").write_text(gallery(), encoding="utf-8")
+    (ROOT / "samples" / "walk-cycle.json").write_text(walk_cycle(), encoding="utf-8")
 
 
 if __name__ == "__main__":

@@ -171,6 +171,6 @@ class CurveBasis:
         pieces = self.bezier_pieces.reshape(segs, d + 1, self.count)
         if d == 2:  # degree elevation: exact
             b0, b1, b2 = pieces[:, 0], pieces[:, 1], pieces[:, 2]
-            pieces = np.stack([b0, (b0 + b1) / 2, (b1 + b2) / 2, b2], axis=1)
+            pieces = np.stack([b0, (b0 + 2 * b1) / 3, (2 * b1 + b2) / 3, b2], axis=1)
         rows = [pieces[0, 0][None]] + [pieces[:, 1:].reshape(3 * segs, self.count)]
         return np.concatenate(rows, axis=0)

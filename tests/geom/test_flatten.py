@@ -1,10 +1,11 @@
-"""Flattening of degree > 3 Bézier pieces (render.build.flatten) stays within FLATNESS."""
+"""Flattening of degree > 3 Bézier pieces (geom.bezier.flatten, used by render.build) stays within FLATNESS."""
 
 import numpy as np
 import pytest
 
 from inbetween_cli.geom.basis import CurveBasis
-from inbetween_cli.render.build import FLATNESS, MAX_FLAT_STEPS, flatten
+from inbetween_cli.geom.bezier import MAX_FLAT_STEPS, flatten
+from inbetween_cli.render.build import FLATNESS
 
 
 def _dense(pieces, m):
@@ -68,4 +69,4 @@ def test_flattened_degree5_bezier_within_tolerance(tolerance, scale):
 
 def test_flatten_of_a_straight_piece_is_one_segment():
     line = np.linspace([0.0, 0.0], [10.0, 5.0], 6)[None]  # collinear, evenly spaced CVs
-    np.testing.assert_allclose(flatten(line), [[0.0, 0.0], [10.0, 5.0]], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(flatten(line, FLATNESS), [[0.0, 0.0], [10.0, 5.0]], rtol=0, atol=1e-12)
