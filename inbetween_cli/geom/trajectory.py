@@ -209,9 +209,9 @@ def clamped_tangents(track: Track, keys: Array) -> tuple[Array, Array]:
     """Non-overshooting tangents, per coordinate (nonlinear in the data).
 
     Slopes in time units: the average of the neighbouring chord slopes ``δ``, set to
-    zero where ``δ`` changes sign (an extremum stays a flat key) and limited to
-    ``3 min(|δ₋|, |δ₊|)`` (Fritsch–Carlson), then scaled by ``1 - τ``. End keys use
-    the end condition, with the same limit.
+    zero where ``δ`` changes sign (an extremum stays a flat key), scaled by ``1 - τ``
+    and then limited to ``3 min(|δ₋|, |δ₊|)`` (Fritsch–Carlson), so no tension makes it
+    overshoot. End keys use the end condition, with the same limit.
 
     Parameters
     ----------
@@ -225,23 +225,20 @@ def clamped_tangents(track: Track, keys: Array) -> tuple[Array, Array]:
     times = np.asarray(track.times, dtype=np.float64)
     h = np.diff(times)[:, None]
     delta = np.diff(keys, axis=0) / h
+    scale = (1.0 - track.param("tension"))[:, None]
     slope = np.zeros_like(keys)
     if keys.shape[0] > 2:
         lo, hi = delta[:-1], delta[1:]
-        avg = (lo * h[1:] + hi * h[:-1]) / (h[:-1] + h[1:])
+        avg = (lo * h[1:] + hi * h[:-1]) / (h[:-1] + h[1:]) * scale[1:-1]
         limit = 3.0 * np.minimum(np.abs(lo), np.abs(hi))
         inner = np.sign(avg) * np.minimum(np.abs(avg), limit)
         slope[1:-1] = np.where(lo * hi > 0, inner, 0.0)
     if track.ends == "natural":
         first = (3 * delta[0] - slope[1]) / 2 if keys.shape[0] > 2 else delta[0]
         last = (3 * delta[-1] - slope[-2]) / 2 if keys.shape[0] > 2 else delta[-1]
-        slope[0] = np.where(
-            first * delta[0] > 0, np.minimum(np.abs(first), 3 * np.abs(delta[0])), 0.0
-        ) * np.sign(delta[0])
-        slope[-1] = np.where(
-            last * delta[-1] > 0, np.minimum(np.abs(last), 3 * np.abs(delta[-1])), 0.0
-        ) * np.sign(delta[-1])
-    slope *= (1.0 - track.param("tension"))[:, None]
+        for i, value, chord in ((0, first * scale[0], delta[0]), (-1, last * scale[-1], delta[-1])):
+            same = value * chord > 0
+            slope[i] = np.where(same, np.minimum(np.abs(value), 3 * np.abs(chord)), 0.0) * np.sign(chord)
     d_out = np.zeros_like(keys)
     d_in = np.zeros_like(keys)
     d_out[:-1] = slope[:-1] * h

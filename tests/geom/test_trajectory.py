@@ -165,6 +165,37 @@ def test_clamped_does_not_overshoot_monotone_data(ends, data):
         assert v.min() >= lo - tol and v.max() <= hi + tol
 
 
+@pytest.mark.parametrize("ends", ENDS)
+@HYP
+@given(data=st.data())
+def test_clamped_segments_stay_within_their_keys_for_any_data(ends, data):
+    # every segment's end slopes are 0 or of the chord's sign and at most 3x the chord
+    # slope, so each segment is monotone: in particular an extremum key is not overshot
+    track = data.draw(tracks("clamped", ends, params=False))
+    k = len(track.times)
+    tension = tuple(data.draw(st.lists(st.floats(0.0, 1.0), min_size=k, max_size=k)))
+    track = Track(track.times, "clamped", ends, tension, ease_in=track.ease_in, ease_out=track.ease_out)
+    keys = np.asarray(data.draw(st.lists(st.floats(-10.0, 10.0), min_size=k, max_size=k)))[:, None]
+    times = np.asarray(track.times)
+    tol = 1e-12 * max(1.0, np.abs(keys).max())
+    for i in range(k - 1):
+        v = trajectory.interpolate(track, keys, np.linspace(times[i], times[i + 1], 101))[:, 0]
+        assert v.min() >= min(keys[i, 0], keys[i + 1, 0]) - tol
+        assert v.max() <= max(keys[i, 0], keys[i + 1, 0]) + tol
+
+
+def test_clamped_extremum_key_is_flat():
+    rng = np.random.default_rng(1234)
+    times = tuple(np.cumsum(rng.uniform(0.5, 3.0, 5)))
+    keys = np.array([[0.0], [2.0], [-1.0], [3.0], [2.5]])  # extrema at keys 1, 2, 3
+    track = Track(times, "clamped")
+    h = np.diff(times)
+    for i in (1, 2, 3):
+        after = _real_deriv(_segment_fit(track, keys, i), 0.0, 1, h[i])
+        before = _real_deriv(_segment_fit(track, keys, i - 1), 1.0, 1, h[i - 1])
+        np.testing.assert_allclose([after, before], 0.0, rtol=0, atol=FIT_ATOL / min(h))
+
+
 def test_linear_methods_do_overshoot_where_clamped_does_not():
     # the reason clamped exists: Catmull-Rom overshoots a step in monotone data
     track = Track((0.0, 1.0, 2.0, 3.0), "catmull-rom")
