@@ -129,7 +129,7 @@ def test_sample_renders_and_parses(sample: Path, tmp_path: Path) -> None:
     first = {p.name: p.read_bytes() for p in sorted(out.iterdir())}
     second = {p.name: p.read_bytes() for p in sorted(again.iterdir())}
     assert first.keys() == second.keys()
-    differ = [name for name in first if first[name] != second[name] and not name.startswith("report.")]
+    differ = [name for name in first if first[name] != second[name]]  # frames, report, manifest
     assert not differ, f"not byte-identical: {differ}"
 
 
@@ -197,7 +197,14 @@ def test_format_option(tiny: Path, tmp_path: Path, fmt: str, svg: bool, png: boo
 
 @pytest.mark.parametrize(
     ("frames", "numbers"),
-    [("3:5", [3, 4, 5]), ("5", [5]), (":2", [0, 1, 2]), ("7:", [7, 8]), ("-5:1", [0, 1]), ("6:100", [6, 7, 8])],
+    [
+        ("3:5", [3, 4, 5]),
+        ("5", [5]),
+        (":2", [0, 1, 2]),
+        ("7:", [7, 8]),
+        ("-5:1", [0, 1]),
+        ("6:100", [6, 7, 8]),
+    ],
 )
 def test_frames_option(tiny: Path, tmp_path: Path, frames: str, numbers: list[int]) -> None:
     out = tmp_path / "out"
@@ -218,7 +225,9 @@ def test_negative_frames_are_named(tmp_path: Path) -> None:
     scene.write_text(TINY.replace("frames: [0, 8]", "frames: [-2, 1]"), encoding="utf-8")
     out = tmp_path / "out"
     assert invoke(scene, "-o", out, "--format", "svg", "-q").exit_code == 0
-    assert frames_of(out, "svg") == sorted(["frame_-0002.svg", "frame_-0001.svg", "frame_0000.svg", "frame_0001.svg"])
+    assert frames_of(out, "svg") == sorted(
+        ["frame_-0002.svg", "frame_-0001.svg", "frame_0000.svg", "frame_0001.svg"]
+    )
 
 
 def test_output_files_are_readable_by_others(tiny: Path, tmp_path: Path) -> None:
@@ -313,7 +322,7 @@ def test_bad_json_scene_writes_nothing(tmp_path: Path) -> None:
         (["--frames", "a:b"], "expected A:B, A: or :B with whole frame numbers"),
         (["--format", "gif"], "'gif': expected svg, png or svg,png"),
         (["--format", ""], "expected svg, png or svg,png"),
-        (["--bogus"], "No such option: --bogus"),
+        (["--bogus"], "No such option '--bogus'"),
     ],
 )
 def test_bad_options_write_nothing(tiny: Path, tmp_path: Path, args: list[str], message: str) -> None:
@@ -344,7 +353,7 @@ def test_output_that_is_a_file(tiny: Path, tmp_path: Path) -> None:
     out.write_text("not a folder")
     result = invoke(tiny, "-o", out, "-q")
     assert result.exit_code == 2
-    assert result.stderr.startswith("error: ") and str(out) in result.stderr
+    assert str(out) in result.stderr and "is a file" in result.stderr
     no_traceback(result)
     assert out.read_text() == "not a folder"
 
@@ -396,7 +405,9 @@ def test_schema_command_matches_checked_in_file() -> None:
     """Fails when schemas/scene.schema.json is stale: run `make schemas`."""
     result = invoke("schema")
     assert result.exit_code == 0
-    assert result.stdout == SCHEMA.read_text(encoding="utf-8"), "schemas/scene.schema.json is stale: run make schemas"
+    assert result.stdout == SCHEMA.read_text(encoding="utf-8"), (
+        "schemas/scene.schema.json is stale: run make schemas"
+    )
 
 
 def test_schema_is_json_schema() -> None:
@@ -449,7 +460,10 @@ def _command() -> list[str]:
 def test_subprocess_render(tiny: Path, tmp_path: Path) -> None:
     out = tmp_path / "out"
     done = subprocess.run(
-        [*_command(), str(tiny), "-o", str(out), "--frames", "3:5"], capture_output=True, text=True, timeout=60
+        [*_command(), str(tiny), "-o", str(out), "--frames", "3:5"],
+        capture_output=True,
+        text=True,
+        timeout=60,
     )
     assert done.returncode == 0, done.stderr
     assert frames_of(out, "svg") == names([3, 4, 5], "svg")
@@ -460,7 +474,9 @@ def test_subprocess_bad_input(tmp_path: Path) -> None:
     scene = tmp_path / "bad.yaml"
     scene.write_text(TINY.replace("basis: polyline", "basis: polyline\n    basis: bezier"), encoding="utf-8")
     out = tmp_path / "out"
-    done = subprocess.run([*_command(), str(scene), "-o", str(out)], capture_output=True, text=True, timeout=60)
+    done = subprocess.run(
+        [*_command(), str(scene), "-o", str(out)], capture_output=True, text=True, timeout=60
+    )
     assert done.returncode == 2
     assert done.stderr.splitlines() == [f"{scene}:13:5: duplicate key 'basis'"]
     assert done.stdout == ""

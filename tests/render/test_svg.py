@@ -139,8 +139,18 @@ def test_to_svg_transparent_background_has_no_rect() -> None:
 def test_to_svg_markers() -> None:
     root = ET.fromstring(to_svg(_frame(markers=(Marker(1.5, 2.25, True, "a: b"), Marker(0, -0.0, False)))))
     ok, fail = root.iter(f"{SVG}circle")
-    assert (ok.get("cx"), ok.get("cy"), ok.get("class"), ok.get("stroke")) == ("1.5", "2.25", "constraint ok", "#00a000")
-    assert (fail.get("cx"), fail.get("cy"), fail.get("class"), fail.get("stroke")) == ("0", "0", "constraint fail", "#e00000")
+    assert (ok.get("cx"), ok.get("cy"), ok.get("class"), ok.get("stroke")) == (
+        "1.5",
+        "2.25",
+        "constraint ok",
+        "#00a000",
+    )
+    assert (fail.get("cx"), fail.get("cy"), fail.get("class"), fail.get("stroke")) == (
+        "0",
+        "0",
+        "constraint fail",
+        "#e00000",
+    )
 
 
 def test_to_svg_is_deterministic() -> None:

@@ -14,9 +14,9 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
+from click.testing import CliRunner
 
-from inbetween_cli.pipeline import plan, render
-from inbetween_cli.scene.load import read_scene
+from inbetween_cli.cli import main
 
 GOLDEN = Path(__file__).parent / "golden"
 SCENE = GOLDEN / "scene.yaml"
@@ -26,10 +26,13 @@ SVG = "{http://www.w3.org/2000/svg}"
 
 
 def render_frame(tmp_path: Path) -> str:
-    scene = read_scene(SCENE).scene
-    written = render(scene, str(tmp_path), plan(scene, FRAME, FRAME, ("svg",)))
-    assert written == [EXPECTED.name]
-    return (tmp_path / EXPECTED.name).read_text(encoding="utf-8")
+    """Frame ``FRAME`` as the command line writes it."""
+    out = tmp_path / "out"
+    args = ["render", str(SCENE), "-o", str(out), "--frames", str(FRAME), "--format", "svg", "-q"]
+    result = CliRunner().invoke(main, args)
+    assert result.exit_code == 0, result.output
+    assert sorted(p.name for p in out.glob("frame_*")) == [EXPECTED.name]
+    return (out / EXPECTED.name).read_text(encoding="utf-8")
 
 
 def _lines(svg: str) -> list[str]:
@@ -48,7 +51,9 @@ def test_frame_matches_golden_file(tmp_path) -> None:
         diff = "\n".join(
             difflib.unified_diff(_lines(expected), _lines(actual), str(EXPECTED), "rendered", lineterm="")
         )
-        pytest.fail(f"frame {FRAME} differs from the golden file (INBETWEEN_UPDATE_GOLDEN=1 to accept):\n{diff}")
+        pytest.fail(
+            f"frame {FRAME} differs from the golden file (INBETWEEN_UPDATE_GOLDEN=1 to accept):\n{diff}"
+        )
 
 
 def test_golden_file_is_what_the_scene_describes() -> None:
@@ -78,3 +83,8 @@ def test_same_frame_twice_is_byte_identical(tmp_path) -> None:
     (tmp_path / "a").mkdir()
     (tmp_path / "b").mkdir()
     assert render_frame(tmp_path / "a") == render_frame(tmp_path / "b")
+
+
+def test_golden_scene_is_valid() -> None:
+    result = CliRunner().invoke(main, ["validate", str(SCENE)])
+    assert result.exit_code == 0, result.output

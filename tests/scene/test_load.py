@@ -217,7 +217,9 @@ def test_truncated_json() -> None:
     ]
 
 
-@pytest.mark.parametrize(("name", "text"), [("scene.yaml", "- 1\n- 2\n"), ("scene.json", "[1, 2]"), ("scene.yaml", "")])
+@pytest.mark.parametrize(
+    ("name", "text"), [("scene.yaml", "- 1\n- 2\n"), ("scene.json", "[1, 2]"), ("scene.yaml", "")]
+)
 def test_document_must_be_a_mapping(name, text) -> None:
     assert problems(text, name) == [
         f"{name}:1:1: a scene file is a mapping with inbetween, canvas, timing and curves"
@@ -243,7 +245,12 @@ def test_duplicate_json_key() -> None:
 @pytest.mark.parametrize(
     ("old", "new", "where", "tag"),
     [
-        ("    degree: 3", "    degree: !!python/object:builtins.int 3", "17:13", "tag:yaml.org,2002:python/object:builtins.int"),
+        (
+            "    degree: 3",
+            "    degree: !!python/object:builtins.int 3",
+            "17:13",
+            "tag:yaml.org,2002:python/object:builtins.int",
+        ),
         (
             "    style: {",
             "    style: !!python/object:inbetween_cli.scene.model.Style {",
@@ -257,12 +264,14 @@ def test_duplicate_json_key() -> None:
             "tag:yaml.org,2002:python/object/apply:os.system",
         ),
         ("  frames: [0, 24]", "  frames: !!set {0, 24}", "9:11", "tag:yaml.org,2002:set"),
-        ("  background: \"#ffffff\"", "  background: !!binary aGVsbG8=", "6:15", "tag:yaml.org,2002:binary"),
+        ('  background: "#ffffff"', "  background: !!binary aGVsbG8=", "6:15", "tag:yaml.org,2002:binary"),
         ("    degree: 3", "    degree: !custom 3", "17:13", "!custom"),
     ],
 )
 def test_disallowed_tags(old, new, where, tag) -> None:
-    assert problems(edit(SCENE, old, new)) == [f"scene.yaml:{where}: tag '{tag}' is not allowed in a scene file"]
+    assert problems(edit(SCENE, old, new)) == [
+        f"scene.yaml:{where}: tag '{tag}' is not allowed in a scene file"
+    ]
 
 
 def test_standard_tags_are_allowed() -> None:
@@ -320,7 +329,9 @@ def test_unknown_field_in_a_key() -> None:
 
 def test_unknown_top_level_field() -> None:
     text = edit(SCENE, "curves:\n", "curve_list: []\ncurves:\n")
-    assert problems(text) == ["scene.yaml:14:1: curve_list: unknown field 'curve_list'; did you mean 'curves'?"]
+    assert problems(text) == [
+        "scene.yaml:14:1: curve_list: unknown field 'curve_list'; did you mean 'curves'?"
+    ]
 
 
 def test_unknown_field_in_json() -> None:
@@ -387,7 +398,9 @@ def test_cv_with_wrong_number_of_coordinates() -> None:
 
 def test_cv_that_is_not_a_number() -> None:
     text = edit(SCENE, "[[0, 2], [10, 7]", "[[0, 2], [10, seven]")
-    assert problems(text) == ["scene.yaml:23:28: curves.nose.keys[1].cvs[1][1]: expected a number, got 'seven'"]
+    assert problems(text) == [
+        "scene.yaml:23:28: curves.nose.keys[1].cvs[1][1]: expected a number, got 'seven'"
+    ]
 
 
 # --- numbers ----------------------------------------------------------------------------------
@@ -396,10 +409,22 @@ def test_cv_that_is_not_a_number() -> None:
 @pytest.mark.parametrize(
     ("old", "new", "line"),
     [
-        ("[[0, 2], [10, 7]", "[[0, 2], [.nan, 7]", "scene.yaml:23:24: curves.nose.keys[1].cvs[1][0]: expected a finite number, got nan"),
-        ("      - t: 12", "      - t: .inf", "scene.yaml:22:12: curves.nose.keys[1].t: expected a finite number, got inf"),
+        (
+            "[[0, 2], [10, 7]",
+            "[[0, 2], [.nan, 7]",
+            "scene.yaml:23:24: curves.nose.keys[1].cvs[1][0]: expected a finite number, got nan",
+        ),
+        (
+            "      - t: 12",
+            "      - t: .inf",
+            "scene.yaml:22:12: curves.nose.keys[1].t: expected a finite number, got inf",
+        ),
         ("  fps: 24", "  fps: -.inf", "scene.yaml:8:8: timing.fps: expected a finite number, got -inf"),
-        ("    style: {stroke: \"#222222\", width: 2}", "    style: {stroke: \"#222222\", width: .NaN}", "scene.yaml:18:39: curves.nose.style.width: expected a finite number, got nan"),
+        (
+            '    style: {stroke: "#222222", width: 2}',
+            '    style: {stroke: "#222222", width: .NaN}',
+            "scene.yaml:18:39: curves.nose.style.width: expected a finite number, got nan",
+        ),
     ],
 )
 def test_nan_and_infinite_numbers(old, new, line) -> None:
@@ -459,7 +484,9 @@ def test_empty_frame_range() -> None:
 
 
 def test_single_frame_range_is_fine() -> None:
-    assert read_scene("scene.yaml", edit(SCENE, "  frames: [0, 24]", "  frames: [7, 7]")).scene.timing.frames == (7, 7)
+    assert read_scene(
+        "scene.yaml", edit(SCENE, "  frames: [0, 24]", "  frames: [7, 7]")
+    ).scene.timing.frames == (7, 7)
 
 
 # --- enumerations -----------------------------------------------------------------------------------
@@ -518,7 +545,19 @@ def test_stroke_and_fill_colours_that_do_not_parse() -> None:
     ]
 
 
-@pytest.mark.parametrize("colour", ["none", "transparent", "'#abc'", "'#abcd'", "'#aabbcc80'", "rgb(1, 2, 3)", "rgba(1, 2, 3, 0.5)", "CornflowerBlue"])
+@pytest.mark.parametrize(
+    "colour",
+    [
+        "none",
+        "transparent",
+        "'#abc'",
+        "'#abcd'",
+        "'#aabbcc80'",
+        "rgb(1, 2, 3)",
+        "rgba(1, 2, 3, 0.5)",
+        "CornflowerBlue",
+    ],
+)
 def test_colours_that_parse(colour) -> None:
     scene = read_scene("scene.yaml", edit(SCENE, '  background: "#ffffff"', f"  background: {colour}")).scene
     assert scene.canvas.background == colour.strip("'")
