@@ -102,6 +102,35 @@ def _table(report: Any) -> list[str]:
     return lines
 
 
+def _limits(items: tuple[str, ...]) -> Any:
+    from .limits import DEFAULT
+
+    try:
+        return DEFAULT.with_overrides(items)
+    except ValueError as err:
+        raise click.BadParameter(str(err), param_hint="--limit") from None
+
+
+def _check_work(job: Any, scene: Any, limits: Any) -> None:
+    """Refuse a render that asks for more frames or CV evaluations than the limits."""
+    from .limits import exceeded
+
+    frames = int(job.frames.shape[0])
+    cvs = sum(len(c.keys[0].cvs) for c in scene.curves.values())
+    if frames > limits.frames:
+        raise InbetweenError(exceeded("frames", frames, limits.frames, "frames"))
+    if frames * cvs > limits.work:
+        what = f"CV evaluations ({frames:,} frames × {cvs:,} CVs)"
+        raise InbetweenError(exceeded(what, frames * cvs, limits.work, "work"))
+
+
+_limit_option = click.option(
+    "--limit",
+    "limit",
+    multiple=True,
+    metavar="NAME=N",
+    help="Raise a resource limit: file-size, values, depth, cvs, keys, frames, work (see README).",
+)
 _samples_option = click.option(
     "--samples",
     default=3,
@@ -135,6 +164,7 @@ _strict_option = click.option("--strict", is_flag=True, help="Exit 1 when any co
 @click.option("--overlay", is_flag=True, help="Draw constraint points: green within tolerance, red not.")
 @_samples_option
 @_strict_option
+@_limit_option
 @click.option(
     "--force", is_flag=True, help="Overwrite files in DIR this tool did not write (it never deletes any)."
 )
@@ -148,6 +178,7 @@ def render(
     overlay: bool,
     samples: int,
     strict: bool,
+    limit: tuple[str, ...],
     force: bool,
     resume: bool,
     quiet: bool,
@@ -161,14 +192,16 @@ def render(
     """
     first, last = _frames_option(frames)
     formats = _formats_option(fmt)
+    limits = _limits(limit)
     from .pipeline import check, overlay_markers, plan
     from .pipeline import render as run
     from .scene.load import read_scene
     from .timeline import compile_scene
 
     try:
-        loaded = read_scene(scene)
+        loaded = read_scene(scene, limits=limits)
         job = plan(loaded.scene, first, last, formats)
+        _check_work(job, loaded.scene, limits)
         if job.frames.shape[0] == 0:
             lo, hi = loaded.scene.timing.frames
             raise click.BadParameter(
@@ -216,9 +249,16 @@ def render(
 @click.option(
     "--json", "as_json", is_flag=True, help="Print the report JSON to stdout (a list for several scenes)."
 )
+@_limit_option
 @click.option("-q", "--quiet", is_flag=True, help="Print problems only.")
 def validate(
-    scenes: tuple[str, ...], frames: str | None, samples: int, strict: bool, as_json: bool, quiet: bool
+    scenes: tuple[str, ...],
+    frames: str | None,
+    samples: int,
+    strict: bool,
+    as_json: bool,
+    limit: tuple[str, ...],
+    quiet: bool,
 ) -> None:
     """Validate scene files, check their constraints and measure every frame; write nothing.
 
@@ -232,16 +272,22 @@ def validate(
     from .scene.load import read_scene
 
     first, last = _frames_option(frames)
+    limits = _limits(limit)
     invalid, code, reports = False, EXIT_OK, []
     for path in scenes:
         try:
-            loaded = read_scene(path)
+            loaded = read_scene(path, limits=limits)
+            job = plan(loaded.scene, first, last)
+            _check_work(job, loaded.scene, limits)
         except SceneError as err:
             invalid = True
             for problem in err.problems:
                 click.echo(str(problem), err=True)
             continue
-        job = plan(loaded.scene, first, last)
+        except InbetweenError as err:
+            invalid = True
+            click.echo(f"error: {path}: {err}", err=True)
+            continue
         report = check(loaded.scene, path, job, samples).report
         reports.append(report)
         code = max(code, _exit_code(report, strict))

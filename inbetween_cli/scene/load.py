@@ -15,12 +15,13 @@ from typing import Any
 from pydantic import ValidationError
 
 from ..errors import Problem, SceneError
+from ..limits import DEFAULT, Limits, exceeded
 from . import rules
 from .model import Scene
 from .source import Path, Source, SourceError, parse
 
-#: Largest scene file read, in bytes (see ``--max-file-size``).
-MAX_FILE_BYTES = 64 * 1024 * 1024
+#: Largest scene file read, in bytes (``--limit file-size=N``).
+MAX_FILE_BYTES = DEFAULT.file_size
 
 
 @dataclass(frozen=True)
@@ -65,6 +66,20 @@ def _message(err: dict[str, Any]) -> str:
         return f"expected a whole number, got {shown}"
     if kind == "finite_number":
         return f"expected a finite number, got {shown}"
+    ctx = err.get("ctx", {})
+    bounds = {
+        "greater_than_equal": ("at least", "ge"),
+        "greater_than": ("more than", "gt"),
+        "less_than_equal": ("at most", "le"),
+        "less_than": ("less than", "lt"),
+    }
+    if kind in bounds:
+        words, key = bounds[kind]
+        return f"expected a number {words} {ctx.get(key)}, got {shown}"
+    if kind in ("too_short", "too_long"):
+        words = "at least" if kind == "too_short" else "at most"
+        limit = ctx.get("min_length" if kind == "too_short" else "max_length")
+        return f"expected {words} {limit} item{'s' if limit != 1 else ''}, got {ctx.get('actual_length')}"
     if kind == "missing":
         return "required field is missing"
     if kind == "literal_error":
@@ -139,7 +154,8 @@ def read_text(path: str, max_bytes: int = MAX_FILE_BYTES) -> str:
                         0,
                         0,
                         "",
-                        f"file is {size} bytes, more than the limit of {max_bytes} (raise it with --max-file-size)",
+                        f"the file is {size:,} bytes, more than the limit of {max_bytes:,} "
+                        "(raise it with --limit file-size=N)",
                     )
                 ]
             )
@@ -157,7 +173,23 @@ def read_text(path: str, max_bytes: int = MAX_FILE_BYTES) -> str:
         raise SceneError([Problem(path, line, col, "", "file is not UTF-8 text")]) from None
 
 
-def read_scene(path: str | os.PathLike[str], text: str | None = None) -> LoadedScene:
+def check_size(scene: Scene, source: Source, file: str, limits: Limits) -> None:
+    """Refuse scenes with more CVs or keys than ``limits`` allow."""
+    cvs = sum(len(k.cvs) for c in scene.curves.values() for k in c.keys)
+    keys = sum(len(c.keys) for c in scene.curves.values())
+    problems = []
+    if keys > limits.keys:
+        problems.append(exceeded("keys", keys, limits.keys, "keys"))
+    if cvs > limits.cvs:
+        problems.append(exceeded("control vertices (over all keys)", cvs, limits.cvs, "cvs"))
+    if problems:
+        line, col = source.locate(("curves",), key=True)
+        raise SceneError([Problem(file, line, col, "curves", p) for p in problems])
+
+
+def read_scene(
+    path: str | os.PathLike[str], text: str | None = None, limits: Limits = DEFAULT
+) -> LoadedScene:
     """Read, parse and validate a scene file.
 
     The format follows the extension: ``.json`` is JSON, anything else YAML.
@@ -169,13 +201,14 @@ def read_scene(path: str | os.PathLike[str], text: str | None = None) -> LoadedS
     """
     file = os.fspath(path)
     if text is None:
-        text = read_text(file)
+        text = read_text(file, limits.file_size)
     kind = "json" if file.lower().endswith(".json") else "yaml"
     try:
-        source = parse(text, kind)
+        source = parse(text, kind, limits.values, limits.depth)
     except SourceError as err:
         raise SceneError([Problem(file, err.line, err.column, "", err.message)]) from None
     scene = validate(source.data, source, file)
+    check_size(scene, source, file, limits)
     return LoadedScene(file, scene, source)
 
 

@@ -127,7 +127,7 @@ class Curve(Model):
     degree: Annotated[int, Field(strict=True, ge=1, le=12)] | None = Field(
         None, description="Segment degree; default 3 (1 for polyline)."
     )
-    closed: bool = False
+    closed: Annotated[bool, Field(strict=True)] = False
     knots: Literal["clamped", "uniform"] | list[Number] | None = Field(
         None,
         description="Open B-splines only: clamped (default, ends interpolate), uniform "

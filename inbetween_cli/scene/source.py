@@ -104,17 +104,26 @@ class Source:
 
 
 class _Walker:
-    def __init__(self, loader: Loader, max_nodes: int) -> None:
+    def __init__(self, loader: Loader, max_nodes: int, max_depth: int) -> None:
         self.loader = loader
+        self.max_depth = max_depth
         self.positions: dict[Path, tuple[int, int]] = {}
         self.key_positions: dict[Path, tuple[int, int]] = {}
         self.spans: dict[Path, tuple[int, int]] = {}
-        self.budget = max_nodes
+        self.budget = self.max_nodes = max_nodes
 
     def build(self, node: yaml.Node, path: Path) -> Any:
         self.budget -= 1
         if self.budget < 0:
-            raise SourceError("document expands to too many values (YAML aliases or sheer size)", *_pos(node))
+            raise SourceError(
+                f"the document expands to more than {self.max_nodes:,} values (YAML aliases or sheer size); "
+                "raise it with --limit values=N",
+                *_pos(node),
+            )
+        if len(path) > self.max_depth:
+            raise SourceError(
+                f"nested deeper than {self.max_depth} levels; raise it with --limit depth=N", *_pos(node)
+            )
         self.positions[path] = _pos(node)
         if not isinstance(node, yaml.ScalarNode) and node.tag not in _COLLECTION_TAGS:
             raise SourceError(f"tag {node.tag!r} is not allowed in a scene file", *_pos(node))
@@ -152,7 +161,7 @@ def _pos(node: yaml.Node) -> tuple[int, int]:
     return (node.start_mark.line + 1, node.start_mark.column + 1)
 
 
-def parse(text: str, kind: str, max_nodes: int = 10_000_000) -> Source:
+def parse(text: str, kind: str, max_nodes: int = 1_000_000, max_depth: int = 64) -> Source:
     """Parse ``text`` as ``kind`` ("yaml" or "json").
 
     Raises
@@ -172,7 +181,7 @@ def parse(text: str, kind: str, max_nodes: int = 10_000_000) -> Source:
             raise SourceError(err.msg, err.lineno, err.colno) from None
         except _DuplicateKey as err:
             try:  # the YAML walk reports the same duplicate, with its position
-                _parse_yaml(positions_text, max_nodes)
+                _parse_yaml(positions_text, max_nodes, max_depth)
             except SourceError as located:
                 if located.message == str(err):
                     raise located from None
@@ -182,11 +191,11 @@ def parse(text: str, kind: str, max_nodes: int = 10_000_000) -> Source:
         except RecursionError:
             raise SourceError(_TOO_DEEP, 1, 1) from None
         try:
-            positioned = _parse_yaml(positions_text, max_nodes)
+            positioned = _parse_yaml(positions_text, max_nodes, max_depth)
         except (SourceError, yaml.YAMLError, RecursionError):
             return Source(data)
         return Source(data, positioned.positions, positioned.key_positions, positioned.spans)
-    return _parse_yaml(text, max_nodes)
+    return _parse_yaml(text, max_nodes, max_depth)
 
 
 _TOO_DEEP = "document is nested too deeply"
@@ -205,7 +214,7 @@ def _json_object(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
     return out
 
 
-def _parse_yaml(text: str, max_nodes: int) -> Source:
+def _parse_yaml(text: str, max_nodes: int, max_depth: int = 64) -> Source:
     loader = Loader(text)
     try:
         try:
@@ -221,7 +230,7 @@ def _parse_yaml(text: str, max_nodes: int) -> Source:
             raise SourceError(_TOO_DEEP, 1, 1) from None
         if node is None:
             return Source(None)
-        walker = _Walker(loader, max_nodes)
+        walker = _Walker(loader, max_nodes, max_depth)
         try:
             data = walker.build(node, ())
         except yaml.constructor.ConstructorError as err:

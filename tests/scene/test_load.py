@@ -299,7 +299,10 @@ def test_alias_bomb_is_refused() -> None:
     assert len(str(parse(text, "yaml").data)) > 10_000  # within the default budget
     with pytest.raises(SourceError) as info:
         parse(text, "yaml", max_nodes=1000)
-    assert info.value.message == "document expands to too many values (YAML aliases or sheer size)"
+    assert info.value.message == (
+        "the document expands to more than 1,000 values (YAML aliases or sheer size); "
+        "raise it with --limit values=N"
+    )
     assert (info.value.line, info.value.column) >= (1, 1)
 
 
@@ -571,7 +574,7 @@ def test_every_problem_is_reported_in_file_order() -> None:
     text = edit(text, "  method: tcb", "  method: tbc")
     text = edit(text, "    basis: bezier", "    basis: bezeir")
     assert problems(text) == [
-        "scene.yaml:4:10: canvas.width: Input should be greater than 0",
+        "scene.yaml:4:10: canvas.width: expected a number more than 0, got 0",
         "scene.yaml:12:11: interpolation.method: 'tbc' is not allowed; expected 'step', 'linear', "
         "'catmull-rom', 'tcb', 'natural' or 'clamped'; did you mean 'tcb'?",
         "scene.yaml:16:12: curves.nose.basis: 'bezeir' is not allowed; expected 'bezier', 'bspline' or "
