@@ -79,7 +79,8 @@ def check(
     rig = rig or compile_scene(scene)
     results: list[ConstraintResult] = []
     if job.frames.shape[0] and scene.constraints:
-        checker = Checker(rig, job.frames, job.times, samples)
+        every = drawing_times(scene.timing, frame_numbers(scene.timing))
+        checker = Checker(rig, job.frames, job.times, samples, scene_times=every)
         results = [checker.check(spec) for spec in expand(scene)]
     first = int(job.frames[0]) if job.frames.shape[0] else scene.timing.frames[0]
     last = int(job.frames[-1]) if job.frames.shape[0] else scene.timing.frames[1]

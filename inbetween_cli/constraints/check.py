@@ -104,13 +104,22 @@ def combine(verdicts: list[str]) -> str:
     return max(verdicts, key=VERDICTS.index) if verdicts else "guaranteed"
 
 
-def sample_times(frame_times: Array, samples: int) -> Array:
-    """``samples`` equally spaced times strictly between consecutive distinct drawings."""
+def sample_times(frame_times: Array, samples: int, scene_times: Array | None = None) -> Array:
+    """``samples`` equally spaced times after each distinct drawing, before the next one.
+
+    The next drawing is taken from ``scene_times`` (the drawings of the scene's whole
+    frame range) when given, so the samples of a sub-range or shard are exactly those
+    a full run measures after the same drawings.
+    """
     distinct = np.unique(frame_times)
-    if samples <= 0 or distinct.shape[0] < 2:
+    every = np.unique(scene_times) if scene_times is not None else distinct
+    if samples <= 0 or distinct.shape[0] == 0:
         return np.zeros(0)
+    nxt = np.searchsorted(every, distinct, side="right")
+    has_next = nxt < every.shape[0]
+    lo = distinct[has_next][:, None]
+    hi = every[nxt[has_next]][:, None]
     frac = np.arange(1, samples + 1) / (samples + 1)
-    lo, hi = distinct[:-1, None], distinct[1:, None]
     return (lo + (hi - lo) * frac).reshape(-1)
 
 
@@ -136,6 +145,10 @@ class Checker:
         Extra times measured between consecutive drawings.
     scale_floor : float
         Derivative magnitudes below this count as zero (relative residuals).
+    scene_times : ndarray, optional
+        Drawing times of the scene's whole frame range. The criteria are judged on
+        these (and the keys), never on the sub-range being rendered, so a shard's
+        verdicts and reasons are those of a full run.
     """
 
     def __init__(
@@ -145,38 +158,34 @@ class Checker:
         frame_times: Array,
         samples: int = 3,
         scale_floor: float = 1e-9,
+        scene_times: Array | None = None,
     ) -> None:
         self.rig = rig
         self.frames = np.asarray(frames, dtype=np.int64)
         self.frame_times = np.asarray(frame_times, dtype=np.float64)
-        self.extra = sample_times(self.frame_times, samples)
+        whole = self.frame_times if scene_times is None else np.asarray(scene_times, dtype=np.float64)
+        self.extra = sample_times(self.frame_times, samples, whole)
         key_times = sorted({t for c in rig.curves.values() for t in c.track.times})
         self.key_times = np.array(key_times, dtype=np.float64)
-        self.times = np.concatenate([self.frame_times, self.extra, self.key_times])
-        self.n_frames, self.n_extra = self.frame_times.shape[0], self.extra.shape[0]
+        #: Measured times, sorted: the drawings of the output frames and the samples.
+        self.detect = np.unique(np.concatenate([self.frame_times, self.extra]))
+        self.n_detect = self.detect.shape[0]
+        self.frame_index = np.searchsorted(self.detect, self.frame_times)
+        self.times = np.concatenate([self.detect, self.key_times])
+        self.n_frames = self.frame_times.shape[0]
         self.cvs = rig.cvs(self.times)
         self.scale_floor = scale_floor
         self._weights: dict[tuple[Track, tuple[float, ...]], Array] = {}
-        lo = (
-            float(min(self.frame_times.min(), self.key_times.min()))
-            if self.frame_times.size
-            else float(self.key_times.min())
-        )
-        hi = (
-            float(max(self.frame_times.max(), self.key_times.max()))
-            if self.frame_times.size
-            else float(self.key_times.max())
-        )
-        self.probe = np.unique(
-            np.concatenate([self.frame_times, self.extra, self.key_times, np.linspace(lo, hi, 97)])
-        )
+        span = np.concatenate([whole, self.key_times])
+        self.probe = np.unique(np.concatenate([span, np.linspace(span.min(), span.max(), 97)]))
 
     def frame_showing(self, t: float) -> int:
-        """The last output frame whose drawing time is at or before ``t``."""
+        """The first output frame showing the latest drawing at or before ``t``."""
         before = self.frame_times <= t
         if not before.any():
             return int(self.frames[0])
-        return int(self.frames[np.flatnonzero(before)[np.argmax(self.frame_times[before])]])
+        latest = self.frame_times[before].max()
+        return int(self.frames[self.frame_times == latest].min())
 
     # --- evaluation --------------------------------------------------------------------
 
@@ -193,8 +202,7 @@ class Checker:
     def key_index(self, curves: tuple[str, ...]) -> Array:
         """Indices into ``self.times`` of the union of the curves' key times."""
         wanted = sorted({t for name in curves for t in self.rig.curves[name].track.times})
-        base = self.n_frames + self.n_extra
-        return base + np.searchsorted(self.key_times, wanted)
+        return self.n_detect + np.searchsorted(self.key_times, wanted)
 
     def first_key(self, part: Part) -> Array:
         """Index (length-1 array) of the earliest key time of the part's curves."""
@@ -479,13 +487,12 @@ class Checker:
             "conformity": self.conformity(part),
             "unique": bad[0] if bad else Criterion(True, "; ".join(c.reason for c in unique)),
         }
-        span = slice(0, self.n_frames + self.n_extra)
-        res = self.residual(part, span, params) if self.n_frames else np.zeros(0)
+        res = self.residual(part, slice(0, self.n_detect), params) if self.n_detect else np.zeros(0)
         max_res, worst_t, worst_frame = 0.0, t_key, int(self.frames[0]) if self.n_frames else 0
         if res.size:
-            w = int(np.argmax(res))
-            max_res, worst_t = float(res[w]), float(self.times[w])
-            worst_frame = int(self.frames[w]) if w < self.n_frames else self.frame_showing(worst_t)
+            w = int(np.argmax(res))  # the earliest time among equal maxima
+            max_res, worst_t = float(res[w]), float(self.detect[w])
+            worst_frame = self.frame_showing(worst_t)
         within = max_res <= part.tolerance
         if not key_ok:
             verdict = "broken-at-keys"
@@ -497,7 +504,7 @@ class Checker:
             verdict = "violated"
         positions = None
         if part.a is not None:
-            positions = self.side(part.a, 0, slice(0, self.n_frames))[:, :2]
+            positions = self.side(part.a, 0, self.frame_index)[:, :2]
         return PartResult(
             part.label,
             part.kind,
@@ -510,7 +517,7 @@ class Checker:
             worst_frame,
             t_key,
             float(key_res[kw]),
-            res[: self.n_frames],
+            res[self.frame_index] if res.size else res,
             positions,
         )
 

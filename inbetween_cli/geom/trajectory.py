@@ -260,7 +260,9 @@ def interpolate(track: Track, keys: Array, t: Array) -> Array:
     ndarray, shape (m, c)
     """
     if track.method in LINEAR_METHODS:
-        return weights(track, t) @ keys
+        # einsum, not BLAS: each row's sum runs in one fixed order whatever the number of
+        # rows, so a time's values do not depend on which other times are asked for.
+        return np.einsum("mk,kc->mc", weights(track, t), keys)
     if track.method != "clamped":
         raise ValueError(f"unknown method {track.method!r}; expected one of {METHODS}")
     times = np.asarray(track.times, dtype=np.float64)
