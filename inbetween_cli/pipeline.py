@@ -81,7 +81,7 @@ def check(
     if job.frames.shape[0] and scene.constraints:
         every = drawing_times(scene.timing, frame_numbers(scene.timing))
         checker = Checker(rig, job.frames, job.times, samples, scene_times=every)
-        results = [checker.check(spec) for spec in expand(scene)]
+        results = checker.check_many(expand(scene))
     first = int(job.frames[0]) if job.frames.shape[0] else scene.timing.frames[0]
     last = int(job.frames[-1]) if job.frames.shape[0] else scene.timing.frames[1]
     return Checked(results, build_report(scene_name, (first, last), samples, results))

@@ -48,6 +48,8 @@ LINEARITY_EPS = 1e-9
 #: A global system with a larger condition number is treated as singular: solving
 #: it loses more than 10 of the 16 significant digits.
 MAX_CONDITION = 1e10
+#: Measured times per block in detection: bounds memory (block × CVs of the scene).
+DETECT_BLOCK = 256
 #: Points sampled per segment to measure inclusion.
 INCLUSION_SAMPLES = 16
 
@@ -173,7 +175,9 @@ class Checker:
         self.frame_index = np.searchsorted(self.detect, self.frame_times)
         self.times = np.concatenate([self.detect, self.key_times])
         self.n_frames = self.frame_times.shape[0]
-        self.cvs = rig.cvs(self.times)
+        #: CVs at the key times (small); CVs at measured times are made a block at a time.
+        self.key_cvs = rig.cvs(self.key_times)
+        self._block: tuple[int, int, dict[str, Array]] | None = None
         self.scale_floor = scale_floor
         self._weights: dict[tuple[Track, tuple[float, ...]], Array] = {}
         span = np.concatenate([whole, self.key_times])
@@ -193,11 +197,21 @@ class Checker:
         """Point (order 0) or derivative of ``where`` at ``self.times[idx]``; (m, dim)."""
         t = self.times[idx]
         basis = self.rig.curves[where.curve].basis
-        cvs = self.cvs[where.curve][idx]
+        cvs = self.cvs_at(where.curve, idx)
         if where.moving is None:
             row = basis.matrix(np.array([where.seg]), np.array([where.local]), order)[0]
             return np.einsum("n,mnd->md", row, cvs)
         return np.einsum("mn,mnd->md", where.rows(basis, t, order), cvs)
+
+    def cvs_at(self, curve: str, idx: slice | Array) -> Array:
+        """CVs of ``curve`` at ``self.times[idx]``: key times, or the current detection block."""
+        if isinstance(idx, slice):
+            assert self._block is not None and (idx.start, idx.stop) == self._block[:2]
+            return self._block[2][curve]
+        idx = np.asarray(idx)
+        if idx.size and idx.min() >= self.n_detect:
+            return self.key_cvs[curve][idx - self.n_detect]
+        return self.rig.cvs(self.times[idx])[curve]
 
     def key_index(self, curves: tuple[str, ...]) -> Array:
         """Indices into ``self.times`` of the union of the curves' key times."""
@@ -253,7 +267,7 @@ class Checker:
             return np.abs(gap - float(params["value"]))  # type: ignore[arg-type]
         if kind == "area":
             rig = self.rig.curves[part.curve]  # type: ignore[index]
-            area = np.abs(shapes.signed_area(rig.basis, self.cvs[part.curve][idx]))  # type: ignore[index]
+            area = np.abs(shapes.signed_area(rig.basis, self.cvs_at(part.curve, idx)))  # type: ignore[index]
             target = float(params["value"])  # type: ignore[arg-type]
             return np.abs(area - target) / max(target, 1e-300)
         if kind in ("inside", "outside"):
@@ -266,9 +280,9 @@ class Checker:
         return np.einsum("qn,mnd->mqd", basis.at(u), cvs[..., :2])
 
     def _inclusion(self, part: Part, idx: slice | Array) -> Array:
-        pts = self._outline(part.curve, self.cvs[part.curve][idx], INCLUSION_SAMPLES)  # type: ignore[arg-type, index]
+        pts = self._outline(part.curve, self.cvs_at(part.curve, idx), INCLUSION_SAMPLES)  # type: ignore[arg-type, index]
         of_rig = self.rig.curves[part.of]  # type: ignore[index]
-        pieces = np.einsum("rn,mnd->mrd", of_rig.basis.bezier_pieces, self.cvs[part.of][idx][..., :2])  # type: ignore[index]
+        pieces = np.einsum("rn,mnd->mrd", of_rig.basis.bezier_pieces, self.cvs_at(part.of, idx)[..., :2])  # type: ignore[index]
         d1 = of_rig.basis.degree + 1
         out = np.empty(pts.shape[0])
         for i in range(pts.shape[0]):  # one polygon per frame; points vectorized
@@ -457,12 +471,12 @@ class Checker:
                 out["value"] = float(part.value)
             else:
                 out["value"] = float(
-                    abs(shapes.signed_area(self.rig.curves[part.curve].basis, self.cvs[part.curve][i])[0])
+                    abs(shapes.signed_area(self.rig.curves[part.curve].basis, self.cvs_at(part.curve, i))[0])
                 )  # type: ignore[index]
         return out
 
-    def check_part(self, part: Part) -> PartResult:
-        """All four criteria, detection and the verdict of one part."""
+    def judge(self, part: Part) -> tuple[dict[str, object], dict[str, Criterion], float, float]:
+        """Inferred parameters, the four criteria, and the worst key (time, residual)."""
         params = self.params(part)
         keys = self.key_index(part.curves)
         key_res = self.residual(part, keys, params)
@@ -487,46 +501,85 @@ class Checker:
             "conformity": self.conformity(part),
             "unique": bad[0] if bad else Criterion(True, "; ".join(c.reason for c in unique)),
         }
-        res = self.residual(part, slice(0, self.n_detect), params) if self.n_detect else np.zeros(0)
-        max_res, worst_t, worst_frame = 0.0, t_key, int(self.frames[0]) if self.n_frames else 0
-        if res.size:
-            w = int(np.argmax(res))  # the earliest time among equal maxima
-            max_res, worst_t = float(res[w]), float(self.detect[w])
-            worst_frame = self.frame_showing(worst_t)
-        within = max_res <= part.tolerance
-        if not key_ok:
-            verdict = "broken-at-keys"
-        elif all(c.ok for c in criteria.values()) and within:
-            verdict = "guaranteed"
-        elif within:
-            verdict = "observed"
-        else:
-            verdict = "violated"
-        positions = None
-        if part.a is not None:
-            positions = self.side(part.a, 0, self.frame_index)[:, :2]
-        return PartResult(
-            part.label,
-            part.kind,
-            verdict,
-            criteria,
-            part.tolerance,
-            part.unit,
-            max_res,
-            worst_t,
-            worst_frame,
-            t_key,
-            float(key_res[kw]),
-            res[self.frame_index] if res.size else res,
-            positions,
-        )
+        return params, criteria, t_key, float(key_res[kw])
+
+    def detect_parts(
+        self, parts: list[Part], params: list[dict[str, object]]
+    ) -> tuple[list[Array], list[Array | None]]:
+        """Residuals (n_detect,) and ``a``-side positions (n_detect, 2) of many parts.
+
+        Times are taken in blocks of :data:`DETECT_BLOCK`: the CVs of one block are
+        computed once for all parts, and memory stays flat however many frames.
+        """
+        res = [np.zeros(self.n_detect) for _ in parts]
+        pos: list[Array | None] = [np.zeros((self.n_detect, 2)) if p.a is not None else None for p in parts]
+        for start in range(0, self.n_detect, DETECT_BLOCK):
+            stop = min(start + DETECT_BLOCK, self.n_detect)
+            self._block = (start, stop, self.rig.cvs(self.times[start:stop]))
+            for i, part in enumerate(parts):
+                block = slice(start, stop)
+                res[i][block] = self.residual(part, block, params[i])
+                where = pos[i]
+                if where is not None:
+                    where[block] = self.side(part.a, 0, block)[:, :2]  # type: ignore[arg-type]
+        self._block = None
+        return res, pos
+
+    def check_many(self, specs: list[ConstraintSpec] | tuple[ConstraintSpec, ...]) -> list[ConstraintResult]:
+        """Check every part of every constraint; detection runs once over all of them."""
+        parts = [p for spec in specs for p in spec.parts]
+        judged = [self.judge(p) for p in parts]
+        res, pos = self.detect_parts(parts, [j[0] for j in judged])
+        results: list[PartResult] = []
+        for part, (_, criteria, t_key, key_res), r, where in zip(parts, judged, res, pos, strict=True):
+            max_res, worst_t, worst_frame = 0.0, t_key, int(self.frames[0]) if self.n_frames else 0
+            if r.size:
+                w = int(np.argmax(r))  # the earliest time among equal maxima
+                max_res, worst_t = float(r[w]), float(self.detect[w])
+                worst_frame = self.frame_showing(worst_t)
+            within = max_res <= part.tolerance
+            if not criteria["keys"].ok:
+                verdict = "broken-at-keys"
+            elif all(c.ok for c in criteria.values()) and within:
+                verdict = "guaranteed"
+            elif within:
+                verdict = "observed"
+            else:
+                verdict = "violated"
+            results.append(
+                PartResult(
+                    part.label,
+                    part.kind,
+                    verdict,
+                    criteria,
+                    part.tolerance,
+                    part.unit,
+                    max_res,
+                    worst_t,
+                    worst_frame,
+                    t_key,
+                    key_res,
+                    r[self.frame_index] if r.size else r,
+                    where[self.frame_index] if where is not None and r.size else None,
+                )
+            )
+        out, k = [], 0
+        for spec in specs:
+            mine = tuple(results[k : k + len(spec.parts)])
+            k += len(spec.parts)
+            out.append(
+                ConstraintResult(spec.index, spec.name, spec.kind, combine([m.verdict for m in mine]), mine)
+            )
+        return out
+
+    def check_part(self, part: Part) -> PartResult:
+        """All four criteria, detection and the verdict of one part."""
+        spec = ConstraintSpec(0, part.label, part.kind, (part,))
+        return self.check_many([spec])[0].parts[0]
 
     def check(self, spec: ConstraintSpec) -> ConstraintResult:
         """Check every part of a constraint."""
-        results = tuple(self.check_part(p) for p in spec.parts)
-        return ConstraintResult(
-            spec.index, spec.name, spec.kind, combine([r.verdict for r in results]), results
-        )
+        return self.check_many([spec])[0]
 
 
 def track_differences(a: str, ta: Track, b: str, tb: Track) -> list[str]:

@@ -37,6 +37,8 @@ def format_path(path: Path) -> str:
     """``("curves", "nose", "keys", 2)`` → ``curves.nose.keys[2]``."""
     out = ""
     for part in path:
+        if isinstance(part, float):  # a key time of a moving parameter: 24, not 24.0
+            part = f"{part:g}"
         out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
     return out
 
@@ -129,6 +131,8 @@ def validate(data: Any, source: Source, file: str) -> Scene:
             elif e["type"] == "missing":
                 # point at the mapping that lacks it, name the missing field
                 path = path + (e["loc"][-1],)
+            elif e["type"] == "union_tag_invalid":
+                path = path + ("kind",)  # the wrong value is the discriminator's
             name = format_path(path)
             if name in seen:
                 continue
