@@ -202,6 +202,10 @@ class OutputDir:
             self.entries[name] = {"inputs": inputs, "sha256": None}
         self.flush()
 
+    def record(self, name: str, digest: str, inputs: str) -> None:
+        """Record a file written elsewhere (by a worker process)."""
+        self.entries[name] = {"inputs": inputs, "sha256": digest}
+
     def write(self, name: str, data: bytes, inputs: str) -> None:
         """Write one file atomically and record it."""
         write_atomic(os.path.join(self.path, name), data)

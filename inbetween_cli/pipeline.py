@@ -7,15 +7,23 @@ No printing here: progress goes to a callback, problems raise
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
+import multiprocessing
+import os
+import signal
+import time
+from collections import deque
+from collections.abc import Callable, Iterator
+from concurrent.futures import Future, ProcessPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
 from . import __version__
 from .constraints.check import Checker, ConstraintResult
 from .constraints.parts import expand
 from .outdir import OutputDir, sha256
+from .output import write_atomic
 from .render.build import FrameBuilder
 from .render.frame import Frame, Marker
 from .report import Report, build_report, to_json, to_markdown
@@ -114,6 +122,77 @@ class RenderResult:
     skipped: list[str]
 
 
+#: Frames per task handed to a worker process.
+WORKER_BLOCK = 8
+#: Seconds between manifest saves while rendering (and once at the end).
+FLUSH_EVERY = 2.0
+
+_WORKER: tuple[FrameBuilder, RenderPlan, dict[int, tuple[Marker, ...]] | None, str] | None = None
+
+
+def _init_worker(state: tuple[FrameBuilder, RenderPlan, dict[int, tuple[Marker, ...]] | None, str]) -> None:
+    """Worker set-up: the frame builder and job; Ctrl-C is the parent's to handle."""
+    global _WORKER
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _WORKER = state
+
+
+def _render_block(
+    builder: FrameBuilder,
+    job: RenderPlan,
+    markers: dict[int, tuple[Marker, ...]] | None,
+    out_dir: str,
+    block: NDArray[np.int64],
+) -> list[tuple[str, str]]:
+    """Build, encode and write the frames at ``block`` (indices into the job); ``(name, sha256)``."""
+    done = []
+    for frame in builder.frames(job.frames[block], job.times[block]):
+        if markers:
+            frame = dataclasses.replace(frame, markers=markers.get(frame.number, ()))
+        for fmt in job.formats:
+            name = frame_name(frame.number, fmt)
+            data = encode(frame, fmt)
+            write_atomic(os.path.join(out_dir, name), data)
+            done.append((name, sha256(data)))
+    return done
+
+
+def _worker_block(block: NDArray[np.int64]) -> list[tuple[str, str]]:
+    assert _WORKER is not None
+    builder, job, markers, out_dir = _WORKER
+    return _render_block(builder, job, markers, out_dir, block)
+
+
+def _blocks_in_order(
+    state: tuple[FrameBuilder, RenderPlan, dict[int, tuple[Marker, ...]] | None, str],
+    blocks: list[NDArray[np.int64]],
+    jobs: int,
+) -> Iterator[list[tuple[str, str]]]:
+    """Results of every block, in frame order: inline for one job, else worker processes.
+
+    At most ``2 × jobs`` blocks are in flight, so memory does not grow with the job.
+    """
+    if jobs <= 1 or len(blocks) <= 1:
+        for block in blocks:
+            yield _render_block(*state, block)
+        return
+    methods = multiprocessing.get_all_start_methods()
+    context = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+    with ProcessPoolExecutor(jobs, mp_context=context, initializer=_init_worker, initargs=(state,)) as pool:
+        pending: deque[Future[list[tuple[str, str]]]] = deque()
+        try:
+            for block in blocks:
+                pending.append(pool.submit(_worker_block, block))
+                if len(pending) >= 2 * jobs:
+                    yield pending.popleft().result()
+            while pending:
+                yield pending.popleft().result()
+        except BaseException:
+            for future in pending:
+                future.cancel()
+            raise
+
+
 def render(
     scene: Scene,
     out_dir: str,
@@ -124,8 +203,13 @@ def render(
     report: Report | None = None,
     force: bool = False,
     resume: bool = False,
+    jobs: int = 1,
 ) -> RenderResult:
     """Render ``job`` (and ``report``) into ``out_dir`` under its manifest and lock.
+
+    With ``jobs > 1`` frames are built, drawn, encoded and written by that many worker
+    processes, a few frames at a time; results are recorded in frame order and the
+    files are the same bytes as with one process.
 
     Raises
     ------
@@ -156,32 +240,26 @@ def render(
                 ("report.json", to_json(report).encode("utf-8")),
                 ("report.md", to_markdown(report).encode("utf-8")),
             ]
-        out.claim(
-            [frame_name(int(job.frames[i]), fmt) for i in todo for fmt in job.formats]
-            + [n for n, _ in report_files]
-        )
+        names = [frame_name(int(job.frames[i]), fmt) for i in todo for fmt in job.formats]
+        out.claim(names + [n for n, _ in report_files])
+        out.pending([(n, inputs(n)) for n in names])  # claimed before any is written
         if progress and skipped:
             progress(len(job.frames) - len(todo))
         index = np.array(todo, dtype=np.int64)
-        for start in range(0, index.shape[0], BLOCK):
-            block = index[start : start + BLOCK]
-            out.pending(
-                [
-                    (frame_name(int(job.frames[i]), fmt), inputs(frame_name(int(job.frames[i]), fmt)))
-                    for i in block
-                    for fmt in job.formats
-                ]
-            )
-            for frame in builder.frames(job.frames[block], job.times[block]):
-                if markers:
-                    frame = dataclasses.replace(frame, markers=markers.get(frame.number, ()))
-                for fmt in job.formats:
-                    name = frame_name(frame.number, fmt)
-                    out.write(name, encode(frame, fmt), inputs(name))
-                    written.append(name)
-                if progress:
-                    progress(1)
-            out.flush()
+        size = BLOCK if jobs <= 1 else WORKER_BLOCK
+        blocks = [index[s : s + size] for s in range(0, index.shape[0], size)]
+        saved = time.monotonic()
+        for block, done in zip(
+            blocks, _blocks_in_order((builder, job, markers, out_dir), blocks, jobs), strict=False
+        ):
+            for name, digest in done:
+                out.record(name, digest, inputs(name))
+                written.append(name)
+            if progress:
+                progress(int(block.shape[0]))
+            if time.monotonic() - saved > FLUSH_EVERY:
+                out.flush()
+                saved = time.monotonic()
         for name, data in report_files:
             out.write(name, data, inputs(name))
             written.append(name)

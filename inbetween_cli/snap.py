@@ -77,7 +77,12 @@ def snap_keys(scene: Scene) -> tuple[dict[str, np.ndarray], list[Move]]:
     rig = compile_scene(scene)
     frames = frame_numbers(scene.timing)
     checker = Checker(rig, frames, drawing_times(scene.timing, frames), samples=0)
-    parts = [p for spec in expand(scene) for p in spec.parts if _snappable(p, rig.curves[p.a.curve].dim)]  # type: ignore[union-attr]
+    parts = [
+        p
+        for spec in expand(scene)
+        for p in spec.parts
+        if p.a is not None and _snappable(p, rig.curves[p.a.curve].dim)  # area, inside, outside: no a side
+    ]
     params = {id(p): checker.params(p) for p in parts}
     keys = {name: c.keys.copy() for name, c in rig.curves.items()}
     moves: list[Move] = []

@@ -146,7 +146,8 @@ class Checker:
     samples : int
         Extra times measured between consecutive drawings.
     scale_floor : float
-        Derivative magnitudes below this count as zero (relative residuals).
+        Derivative magnitudes below this fraction of the largest one at the keys count
+        as zero in relative residuals (round-off, not signal).
     scene_times : ndarray, optional
         Drawing times of the scene's whole frame range. The criteria are judged on
         these (and the keys), never on the sub-range being rendered, so a shard's
@@ -254,7 +255,7 @@ class Checker:
             ea = self.side(part.a, part.order, idx)  # type: ignore[arg-type]
             eb = float(params["sigma"]) * self._mapped(part, self.side(part.b, part.order, idx))  # type: ignore[arg-type]
             size = np.maximum(
-                np.maximum(np.linalg.norm(ea, axis=1), np.linalg.norm(eb, axis=1)), self.scale_floor
+                np.maximum(np.linalg.norm(ea, axis=1), np.linalg.norm(eb, axis=1)), float(params["floor"])
             )
             return np.linalg.norm(ea - eb, axis=1) / size
         if kind == "angle":
@@ -398,7 +399,7 @@ class Checker:
             phi, sigma = float(params["phi"]), float(params["sigma"])  # type: ignore[arg-type]
             target = sigma * eb @ shapes.rotation(phi).T
             size = np.maximum(
-                np.maximum(np.linalg.norm(ea, axis=1), np.linalg.norm(target, axis=1)), self.scale_floor
+                np.maximum(np.linalg.norm(ea, axis=1), np.linalg.norm(target, axis=1)), float(params["floor"])
             )
             r = np.linalg.norm(ea - target, axis=1) / size
             worst = int(np.argmax(r))
@@ -452,6 +453,14 @@ class Checker:
         """Quantities inferred from the first key: σ, rotation φ, offset τ, value δ or A₀."""
         i = self.first_key(part)
         out: dict[str, object] = {}
+        if part.kind in ("derivative", "angle"):
+            keys = self.key_index(part.curves)
+            order = part.order if part.kind == "derivative" else 1
+            size = max(
+                float(np.linalg.norm(self.side(part.a, order, keys), axis=1).max()),  # type: ignore[arg-type]
+                float(np.linalg.norm(self.side(part.b, order, keys), axis=1).max()),  # type: ignore[arg-type]
+            )
+            out["floor"] = max(self.scale_floor * size, 1e-300)
         if part.kind == "derivative":
             out["sigma"] = self.sigma(part)
         elif part.kind == "angle":

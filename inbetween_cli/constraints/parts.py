@@ -6,7 +6,7 @@ Composite kinds expand into the primitives they are made of:
 attach         point + tangent (eq. 4.5, Mickey's nose)
 fillet         joiner start: point + tangent on ``a``; joiner end: point +
                tangent on ``b``; optional angle between ``a`` and ``b``
-t-junction     point (``a`` and ``b`` meet); optional angle
+t-junction     point (``b``, the branch, on ``a``, the stem); optional angle
 intersection   point; optional crossing angle
 two-point-loop curve start on ``on`` at ``at[0]``, curve end at ``at[1]``;
                optional angles at both ends
@@ -176,6 +176,9 @@ class _Builder:
             for time, at in sorted(ref.at.items()):
                 seg, local = resolve_param(at, basis.segments)
                 moving.append((float(time), seg + local))
+            if len({u for _, u in moving}) == 1:  # the same parameter at every time: fixed
+                seg, local = basis.locate(np.array([moving[0][1]]))
+                return Where(ref.curve, f"{ref.curve} at {moving[0][1]:g}", int(seg[0]), float(local[0]))
             shown = ", ".join(f"{u:g} at t={t:g}" for t, u in moving)
             return Where(ref.curve, f"{ref.curve} at ({shown})", moving=tuple(moving))
         seg, local = resolve_param(ref.at, basis.segments)
@@ -288,6 +291,8 @@ class _Builder:
                 parts.append(self.angle(a, b, c.degrees, tol, "point"))
         elif kind in ("t-junction", "intersection"):
             a, b = self.where(c.a), self.where(c.b)
+            if kind == "t-junction":  # the branch (b) is the side that moves onto the stem
+                a, b = b, a
             parts.append(self.point(a, b, tol))
             if c.degrees is not None:
                 parts.append(self.angle(a, b, c.degrees, tol, "point"))

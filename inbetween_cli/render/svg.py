@@ -7,34 +7,81 @@ fontTools' SVG pen does the same).
 
 from __future__ import annotations
 
+import re
+from functools import lru_cache
+
 import numpy as np
 from numpy.typing import NDArray
 
-from .frame import RGBA, Frame, FramePath
+from .frame import RGBA, Frame, FramePath, PathStyle
+
+# Every number is first written with exactly 3 decimals; these cut the trailing zeros
+# (".000", then "00" or "0" after the kept digits) and the sign of a rounded zero.
+# Replacements are empty strings, so each pass runs entirely in the regex engine.
+_CUTS = (
+    re.compile(r"\.000(?![0-9])"),
+    re.compile(r"(?<=\.[0-9])00(?![0-9])"),
+    re.compile(r"(?<=\.[0-9]{2})0(?![0-9])"),
+)
+_MINUS_ZERO = re.compile(r"-(?=0(?![.0-9]))")
+
+
+def _trim(text: str) -> str:
+    """Cut trailing zeros of ``%.3f`` numbers in ``text`` and turn ``-0`` into ``0``."""
+    for cut in _CUTS:
+        text = cut.sub("", text)
+    return _MINUS_ZERO.sub("", text)
 
 
 def fmt_numbers(values: NDArray[np.float64]) -> list[str]:
     """Format numbers with at most 3 decimals, no trailing zeros, no ``-0``."""
-    rounded = np.round(np.asarray(values, dtype=np.float64), 3) + 0.0  # + 0.0 turns -0 into 0
-    out = []
-    for v in rounded.tolist():
-        text = f"{v:.3f}".rstrip("0").rstrip(".")
-        out.append("0" if text == "-0" else text)
-    return out
+    return [_trim(f"{v:.3f}") for v in np.asarray(values, dtype=np.float64).reshape(-1).tolist()]
+
+
+@lru_cache(maxsize=256)
+def _template(kind: str, points: int, closed: bool) -> str:
+    """``%``-template of the path data for ``points`` points (``%.3f`` per number)."""
+    pair = "%.3f %.3f"
+    if kind == "cubic":
+        body = "".join("C" + " ".join([pair] * 3) for _ in range((points - 1) // 3))
+    else:
+        body = "".join("L" + pair for _ in range(points - 1))
+    return "M" + pair + body + ("Z" if closed else "")
+
+
+def _raw_data(path: FramePath) -> str:
+    return _template(path.kind, path.points.shape[0], path.closed) % tuple(path.points.reshape(-1).tolist())
 
 
 def path_data(path: FramePath) -> str:
-    """SVG path data of one :class:`FramePath`, e.g. ``M0 0C1 1 2 2 3 3Z``."""
-    nums = fmt_numbers(path.points.reshape(-1))
-    pairs = [f"{nums[2 * i]} {nums[2 * i + 1]}" for i in range(len(nums) // 2)]
-    parts = ["M" + pairs[0]]
-    if path.kind == "cubic":
-        parts += ["C" + " ".join(pairs[i : i + 3]) for i in range(1, len(pairs), 3)]
-    else:
-        parts += ["L" + p for p in pairs[1:]]
-    if path.closed:
-        parts.append("Z")
-    return "".join(parts)
+    """SVG path data of one :class:`FramePath`, e.g. ``M0 0C1 1 2 2 3 3Z``.
+
+    One ``%``-format of the whole path with 3 decimals, then trailing zeros are cut
+    (:func:`_trim`): the same text as :func:`fmt_numbers` gives number by number.
+    """
+    return _trim(_raw_data(path))
+
+
+@lru_cache(maxsize=4096)
+def _style_attributes(style: PathStyle) -> tuple[tuple[str, str], ...]:
+    """Paint attributes of a style (cached: styles repeat on every frame)."""
+    fill, fill_opacity = _paint(style.fill)
+    stroke, stroke_opacity = _paint(style.stroke)
+    out = [("fill", fill), ("stroke", stroke)]
+    if fill_opacity is not None:
+        out.append(("fill-opacity", fill_opacity))
+    if style.stroke is not None:
+        out.append(("stroke-width", fmt_numbers(np.array([style.width]))[0]))
+        if stroke_opacity is not None:
+            out.append(("stroke-opacity", stroke_opacity))
+    return tuple(out)
+
+
+def _attributes(path: FramePath, data: str | None = None) -> dict[str, str]:
+    """The ``<path>`` attributes of a curve."""
+    out = {"d": path_data(path) if data is None else data, "id": path.id}
+    out.update(_style_attributes(path.style))
+    return out
 
 
 def _paint(color: RGBA | None) -> tuple[str, str | None]:
@@ -44,31 +91,19 @@ def _paint(color: RGBA | None) -> tuple[str, str | None]:
     return f"#{r:02x}{g:02x}{b:02x}", (None if a == 255 else fmt_numbers(np.array([a / 255]))[0])
 
 
-def to_svg(frame: Frame) -> str:
-    """SVG document text of ``frame``."""
+def to_svg_reference(frame: Frame) -> str:
+    """SVG document text of ``frame``, every element built by svgwrite.
+
+    :func:`to_svg` writes the same bytes faster; tests hold them equal.
+    """
     import svgwrite  # imported here: only rendering needs it
 
-    drawing = svgwrite.Drawing(size=(frame.width, frame.height), profile="full", debug=False)
-    drawing.viewbox(0, 0, frame.width, frame.height)
-    if frame.background is not None:
-        fill, opacity = _paint(frame.background)
-        rect = drawing.rect(insert=(0, 0), size=(frame.width, frame.height), fill=fill)
-        if opacity is not None:
-            rect["fill-opacity"] = opacity
-        drawing.add(rect)
+    drawing = _drawing(frame.width, frame.height, frame.background)
     for path in frame.paths:
-        style = path.style
-        element = drawing.path(d=path_data(path), id=path.id)
-        fill, fill_opacity = _paint(style.fill)
-        stroke, stroke_opacity = _paint(style.stroke)
-        element["fill"] = fill
-        if fill_opacity is not None:
-            element["fill-opacity"] = fill_opacity
-        element["stroke"] = stroke
-        if style.stroke is not None:
-            element["stroke-width"] = fmt_numbers(np.array([style.width]))[0]
-            if stroke_opacity is not None:
-                element["stroke-opacity"] = stroke_opacity
+        attrs = _attributes(path)
+        element = drawing.path(d=attrs.pop("d"), id=attrs.pop("id"))
+        for name, value in attrs.items():
+            element[name] = value
         drawing.add(element)
     for marker in frame.markers:
         color = "#00a000" if marker.ok else "#e00000"
@@ -79,4 +114,48 @@ def to_svg(frame: Frame) -> str:
         if marker.label:
             dot.set_desc(title=marker.label)
         drawing.add(dot)
+    del svgwrite
     return drawing.tostring() + "\n"
+
+
+def _drawing(width: int, height: int, background: RGBA | None):  # type: ignore[no-untyped-def]
+    """An svgwrite drawing with the canvas and its background, no curves yet."""
+    import svgwrite
+
+    drawing = svgwrite.Drawing(size=(width, height), profile="full", debug=False)
+    drawing.viewbox(0, 0, width, height)
+    if background is not None:
+        fill, opacity = _paint(background)
+        rect = drawing.rect(insert=(0, 0), size=(width, height), fill=fill)
+        if opacity is not None:
+            rect["fill-opacity"] = opacity
+        drawing.add(rect)
+    return drawing
+
+
+@lru_cache(maxsize=16)
+def _head(width: int, height: int, background: RGBA | None) -> str:
+    """The document svgwrite writes for an empty frame, without its closing tag."""
+    text = _drawing(width, height, background).tostring()
+    assert text.endswith("</svg>")
+    return text[: -len("</svg>")]
+
+
+def to_svg(frame: Frame) -> str:
+    """SVG document text of ``frame``.
+
+    svgwrite builds the document (root, view box, background) once per canvas; each
+    curve's ``<path>`` is then written directly, attributes in the sorted order
+    svgwrite uses, which is ten times faster than building an element per curve.
+    Frames with overlay markers go through :func:`to_svg_reference`.
+    """
+    if frame.markers:
+        return to_svg_reference(frame)
+    parts = [_head(frame.width, frame.height, frame.background)]
+    # all path data of the frame trimmed in one pass ("\n" never occurs in path data)
+    datas = _trim("\n".join(_raw_data(p) for p in frame.paths)).split("\n")
+    for path, data in zip(frame.paths, datas, strict=True):
+        attrs = _attributes(path, data)
+        parts.append("<path " + " ".join(f'{k}="{attrs[k]}"' for k in sorted(attrs)) + " />")
+    parts.append("</svg>\n")
+    return "".join(parts)

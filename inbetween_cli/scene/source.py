@@ -215,7 +215,12 @@ def _json_object(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
 
 
 def _parse_yaml(text: str, max_nodes: int, max_depth: int = 64) -> Source:
-    loader = Loader(text)
+    try:
+        loader = Loader(text)
+    except yaml.reader.ReaderError as err:  # a character YAML does not allow (U+FFFE, controls)
+        line = text.count("\n", 0, err.position) + 1
+        col = err.position - (text.rfind("\n", 0, err.position) + 1) + 1
+        raise SourceError(f"character U+{err.character:04X} is not allowed in a scene file", line, col) from None
     try:
         try:
             node = loader.get_single_node()

@@ -119,7 +119,12 @@ def mickey(
     return scene(curves, constraints, method=method, **extra)
 
 
-ATTACH = {"kind": "attach", "name": "nose-on-head", "a": {"curve": "nose", "at": "start"}, "b": {"curve": "head", "at": 1.5}}
+ATTACH = {
+    "kind": "attach",
+    "name": "nose-on-head",
+    "a": {"curve": "nose", "at": "start"},
+    "b": {"curve": "head", "at": 1.5},
+}
 
 
 def validated(data: dict[str, Any]) -> Scene:

@@ -1,0 +1,252 @@
+"""report.json / report.md, exit codes, ``validate --json`` and the overlay."""
+
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import yaml
+from click.testing import CliRunner
+
+from inbetween_cli.cli import main
+from inbetween_cli.report import Report, summary_line
+
+from ._scenes import ATTACH, CENTRE, HEAD, ROTATIONS, at, circle_cvs, keys, mickey, rotate
+
+ROOT = Path(__file__).resolve().parents[2]
+SCHEMA = ROOT / "schemas" / "report.schema.json"
+
+AREA = {"kind": "area", "curve": "head", "name": "head-area"}
+INSIDE = {"kind": "inside", "curve": "eye", "of": "head", "name": "eye-in-head"}
+
+
+def with_eye(data: dict[str, Any]) -> dict[str, Any]:
+    """Add a small circle near the head's centre, turning with it: inside, never guaranteed."""
+    eye = circle_cvs(CENTRE + [20, -10], 12)
+    data["curves"]["eye"] = {"closed": True, "keys": keys({t: rotate(eye, a) for t, a in ROTATIONS.items()})}
+    return data
+
+
+def broken() -> dict[str, Any]:
+    data = mickey([ATTACH])
+    data["curves"]["nose"]["keys"][1]["cvs"][0][0] += 3.0
+    return data
+
+
+SCENES = {
+    "guaranteed": lambda: mickey([ATTACH]),
+    "observed": lambda: with_eye(mickey([ATTACH, INSIDE])),
+    "violated": lambda: with_eye(mickey([ATTACH, INSIDE, AREA])),
+    "broken-at-keys": broken,
+}
+
+
+def write(tmp_path: Path, data: dict[str, Any], name: str = "scene.yaml") -> Path:
+    path = tmp_path / name
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
+def run(*args: str) -> Any:
+    return CliRunner().invoke(main, list(args))
+
+
+def schema_errors(instance: Any) -> list[str] | None:
+    """Problems of ``instance`` against schemas/report.schema.json, or None without jsonschema.
+
+    jsonschema may live only in the base interpreter of the venv: then it runs there.
+    """
+    script = (
+        "import json, sys, jsonschema\n"
+        "schema, instance = json.load(open(sys.argv[1])), json.load(sys.stdin)\n"
+        "jsonschema.Draft202012Validator.check_schema(schema)\n"
+        "v = jsonschema.Draft202012Validator(schema)\n"
+        "print(json.dumps([e.message for e in v.iter_errors(instance)]))\n"
+    )
+    try:
+        import jsonschema  # noqa: F401
+    except ImportError:
+        base = getattr(sys, "_base_executable", None)
+        if not base:
+            return None
+        probe = subprocess.run([base, "-c", "import jsonschema"], capture_output=True)
+        if probe.returncode != 0:
+            return None
+        python = base
+    else:
+        python = sys.executable
+    done = subprocess.run(
+        [python, "-c", script, str(SCHEMA)],
+        input=json.dumps(instance),
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    return json.loads(done.stdout)
+
+
+@pytest.fixture(scope="module")
+def rendered(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path, Any]:
+    tmp = tmp_path_factory.mktemp("render")
+    scene = write(tmp, SCENES["violated"]())
+    out = tmp / "frames"
+    res = run("render", str(scene), "-o", str(out), "--format", "svg", "--overlay")
+    return scene, out, res
+
+
+def test_render_writes_frames_and_reports(rendered: tuple[Path, Path, Any]) -> None:
+    _, out, res = rendered
+    assert res.exit_code == 1, res.output  # one constraint is violated
+    names = {p.name for p in out.iterdir()}
+    assert {f"frame_{i:04d}.svg" for i in range(49)} | {"report.json", "report.md"} <= names
+    assert not any(n.endswith(".png") for n in names)
+    assert "wrote 51 files for 49 frames" in res.output
+
+
+def test_report_json_matches_the_schema(rendered: tuple[Path, Path, Any]) -> None:
+    _, out, _ = rendered
+    text = (out / "report.json").read_text()
+    report = Report.model_validate_json(text)
+    data = json.loads(text)
+    errors = schema_errors(data)
+    if errors is not None:
+        assert errors == []
+        # the validation is real: a wrong verdict and a missing field are caught
+        data["constraints"][0]["verdict"] = "fine"
+        del data["summary"]["broken-at-keys"]
+        assert len(schema_errors(data) or []) == 2
+    assert report.summary.model_dump(by_alias=True) == {
+        "total": 3,
+        "guaranteed": 1,
+        "observed": 1,
+        "violated": 1,
+        "broken-at-keys": 0,
+    }
+    assert [c.name for c in report.constraints] == ["nose-on-head", "eye-in-head", "head-area"]
+    assert [c.verdict for c in report.constraints] == ["guaranteed", "observed", "violated"]
+    assert report.frames == (0, 48) and report.samples == 3
+    attach = report.constraints[0]
+    assert [p.kind for p in attach.parts] == ["point", "derivative"]
+    assert all(set(p.criteria) == {"linear", "keys", "conformity", "unique"} for p in attach.parts)
+    area = report.constraints[2]
+    assert area.max_residual == area.parts[0].max_residual > area.tolerance
+    assert area.unit == "relative"
+    assert 0 < area.worst_frame < 48 and area.worst_frame != 24
+    assert text.endswith("}\n")
+
+
+def test_report_md_has_summary_and_every_constraint(rendered: tuple[Path, Path, Any]) -> None:
+    _, out, _ = rendered
+    md = (out / "report.md").read_text()
+    report = Report.model_validate_json((out / "report.json").read_text())
+    line = summary_line(report.summary)
+    assert line == "3 constraints: 1 guaranteed, 1 observed, 1 violated, 0 broken-at-keys"
+    assert f"**{line}**" in md
+    for c in report.constraints:
+        assert f"## {c.name} ({c.kind}): {c.verdict}" in md
+        assert f"| {c.name} | {c.kind} | {c.verdict} |" in md
+    assert "FAIL linear: an area is quadratic in the CVs" in md
+    assert "pass conformity: nose and head interpolate their CVs with the same weights" in md
+
+
+def test_validate_json_equals_the_rendered_report(rendered: tuple[Path, Path, Any]) -> None:
+    scene, out, _ = rendered
+    res = run("validate", "--json", str(scene))
+    assert res.exit_code == 1
+    assert res.stdout == (out / "report.json").read_text()
+
+
+def test_validate_json_lists_several_scenes(tmp_path: Path) -> None:
+    a = write(tmp_path, SCENES["guaranteed"](), "a.yaml")
+    b = write(tmp_path, SCENES["observed"](), "b.yaml")
+    res = run("validate", "--json", str(a), str(b))
+    assert res.exit_code == 0
+    listed = json.loads(res.stdout)
+    assert [r["scene"] for r in listed] == [str(a), str(b)]
+    assert [r["summary"]["observed"] for r in listed] == [0, 1]
+
+
+@pytest.mark.parametrize("command", ["render", "validate"])
+@pytest.mark.parametrize(
+    ("which", "plain", "strict"),
+    [("guaranteed", 0, 0), ("observed", 0, 1), ("violated", 1, 1), ("broken-at-keys", 1, 1)],
+)
+def test_exit_codes(command: str, which: str, plain: int, strict: int, tmp_path: Path) -> None:
+    scene = write(tmp_path, SCENES[which]())
+    out = ["-o", str(tmp_path / "out"), "--format", "svg"] if command == "render" else []
+    res = run(command, str(scene), *out)
+    assert res.exit_code == plain, res.output
+    assert f", 1 {which}" in res.output or f": 1 {which}" in res.output
+    assert run(command, str(scene), *out, "--strict").exit_code == strict
+
+
+def test_validate_table_names_the_failing_criterion(tmp_path: Path) -> None:
+    res = run("validate", str(write(tmp_path, SCENES["violated"]())))
+    lines = res.stdout.splitlines()
+    assert lines[1].endswith("3 constraints: 1 guaranteed, 1 observed, 1 violated, 0 broken-at-keys")
+    assert any(line.split()[:3] == ["violated", "head-area", "area"] for line in lines)
+    assert (
+        "      area: head encloses A₀: linear: an area is quadratic in the CVs, not a linear map (thesis §4.11)"
+        in lines
+    )
+    assert any(line.split()[:2] == ["guaranteed", "nose-on-head"] for line in lines)
+
+
+def test_report_schema_is_not_stale() -> None:
+    res = run("schema", "--report")
+    assert res.exit_code == 0
+    assert res.stdout == SCHEMA.read_text()
+    assert json.loads(res.stdout)["$id"] == "report.schema.json"
+
+
+# --- overlay ----------------------------------------------------------------------------
+
+
+def markers(svg: str) -> list[dict[str, str]]:
+    """Attributes of every constraint marker circle."""
+    tags = re.findall(r"<circle\b[^>]*>", svg)
+    found = [dict(re.findall(r'([\w-]+)="([^"]*)"', tag)) for tag in tags]
+    return [m for m in found if m.get("class", "").startswith("constraint")]
+
+
+def circles(svg: str) -> list[str]:
+    return [m["class"] for m in markers(svg)]
+
+
+def test_overlay_marks_constraint_points(tmp_path: Path) -> None:
+    """The attach holds (green); a copy on a curve with other tension fails between keys (red)."""
+    data = mickey([ATTACH], nose_params={24: {"tension": 0.2}})
+    data["curves"]["nose2"] = {"keys": [dict(k, tension=0.0) for k in data["curves"]["nose"]["keys"]]}
+    data["constraints"] = [
+        {**ATTACH, "name": "good", "a": {"curve": "nose2", "at": "start"}},
+        {**ATTACH, "name": "bad"},
+    ]
+    out = tmp_path / "out"
+    res = run("render", str(write(tmp_path, data)), "-o", str(out), "--format", "svg", "--overlay")
+    assert res.exit_code == 1
+    at_key = (out / "frame_0000.svg").read_text()
+    between = (out / "frame_0012.svg").read_text()
+    assert circles(at_key) == ["constraint ok"] * 4  # 2 constraints × (point, tangent), all hold at t=0
+    assert sorted(circles(between)) == ["constraint fail"] * 2 + ["constraint ok"] * 2
+    assert 'stroke="#00a000"' in between and 'stroke="#e00000"' in between
+    plain = tmp_path / "plain"
+    run("render", str(write(tmp_path, data)), "-o", str(plain), "--format", "svg")
+    assert circles((plain / "frame_0012.svg").read_text()) == []
+
+
+def test_overlay_marker_sits_on_the_constrained_point(rendered: tuple[Path, Path, Any]) -> None:
+    """One marker per part with an ``a`` side (attach: 2; area and inside have none), at a's point."""
+    _, out, _ = rendered
+    for frame, degrees in ((0, ROTATIONS[0]), (24, ROTATIONS[24])):
+        found = markers((out / f"frame_{frame:04d}.svg").read_text())
+        assert [m["class"] for m in found] == ["constraint ok"] * 2
+        expected = at(HEAD, rotate(circle_cvs(), degrees), 1.5)  # nose start = head(1.5)
+        for m in found:
+            assert np.allclose([float(m["cx"]), float(m["cy"])], expected, atol=0.01)
+            assert m["stroke"] == "#00a000"
