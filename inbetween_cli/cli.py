@@ -124,6 +124,29 @@ def _check_work(job: Any, scene: Any, limits: Any) -> None:
         raise InbetweenError(exceeded(what, frames * cvs, limits.work, "work"))
 
 
+def _shard_option(value: str | None) -> tuple[int, int] | None:
+    if value is None:
+        return None
+    k, sep, n = value.partition("/")
+    try:
+        shard = (int(k), int(n))
+    except ValueError:
+        raise click.BadParameter(f"{value!r}: expected K/N, e.g. 2/4", param_hint="--shard") from None
+    if not sep or not 1 <= shard[0] <= shard[1]:
+        raise click.BadParameter(f"{value!r}: expected K/N with 1 <= K <= N", param_hint="--shard")
+    return shard
+
+
+def default_jobs() -> int:
+    """The number of cores this process may use."""
+    import os
+
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
 _limit_option = click.option(
     "--limit",
     "limit",
@@ -166,6 +189,16 @@ _strict_option = click.option("--strict", is_flag=True, help="Exit 1 when any co
 @_strict_option
 @_limit_option
 @click.option(
+    "-j",
+    "--jobs",
+    type=click.IntRange(1, 256),
+    default=None,
+    help="Worker processes [default: the number of cores].",
+)
+@click.option(
+    "--shard", default=None, metavar="K/N", help="Render the K-th of N contiguous blocks of frames."
+)
+@click.option(
     "--force", is_flag=True, help="Overwrite files in DIR this tool did not write (it never deletes any)."
 )
 @click.option("--resume", is_flag=True, help="Only render frames that are missing or whose inputs changed.")
@@ -179,6 +212,8 @@ def render(
     samples: int,
     strict: bool,
     limit: tuple[str, ...],
+    jobs: int | None,
+    shard: str | None,
     force: bool,
     resume: bool,
     quiet: bool,
@@ -193,6 +228,7 @@ def render(
     first, last = _frames_option(frames)
     formats = _formats_option(fmt)
     limits = _limits(limit)
+    shard_k_n = _shard_option(shard)
     from .pipeline import check, overlay_markers, plan
     from .pipeline import render as run
     from .scene.load import read_scene
@@ -200,10 +236,12 @@ def render(
 
     try:
         loaded = read_scene(scene, limits=limits)
-        job = plan(loaded.scene, first, last, formats)
+        job = plan(loaded.scene, first, last, formats, shard_k_n)
         _check_work(job, loaded.scene, limits)
         if job.frames.shape[0] == 0:
             lo, hi = loaded.scene.timing.frames
+            if shard_k_n is not None:
+                raise click.BadParameter(f"shard {shard} has no frames: there are fewer frames than shards")
             raise click.BadParameter(
                 f"{frames!r} selects no frame of the scene's range {lo}:{hi}", param_hint="--frames"
             )
@@ -216,6 +254,7 @@ def render(
             "report": checked.report,
             "force": force,
             "resume": resume,
+            "jobs": jobs or default_jobs(),
         }
         if not quiet and sys.stderr.isatty():
             with click.progressbar(
@@ -361,6 +400,68 @@ def snap(scene: str, out_file: str | None, in_place: bool, force: bool, quiet: b
         click.echo(
             f"{'nothing moved' if not moves else f'{len(moves)} keys moved'}; wrote {target}", err=True
         )
+
+
+@main.group()
+def report() -> None:
+    """Work with constraint reports (report.json)."""
+
+
+@report.command("merge")
+@click.argument("dirs", nargs=-1, required=True, type=click.Path(file_okay=False, exists=True))
+@click.option(
+    "-o",
+    "--output",
+    "out_dir",
+    type=click.Path(file_okay=False),
+    default=None,
+    help="Write report.json and report.md here.",
+)
+@_strict_option
+@click.option(
+    "--force", is_flag=True, help="Overwrite report files in the folder that this tool did not write."
+)
+def report_merge(dirs: tuple[str, ...], out_dir: str | None, strict: bool, force: bool) -> None:
+    """Combine the partial reports of shards (DIR/report.json each) into one.
+
+    The result is the report a single run over all their frames writes. Printed to
+    stdout as JSON, or written to OUT with -o. Exit status as for render.
+    """
+    import os
+
+    from pydantic import ValidationError
+
+    from .outdir import OutputDir, sha256
+    from .report import Report, merge, to_json, to_markdown
+
+    reports = []
+    for d in dirs:
+        path = os.path.join(d, "report.json")
+        try:
+            with open(path, encoding="utf-8") as fh:
+                reports.append(Report.model_validate_json(fh.read()))
+        except OSError as err:
+            raise click.FileError(path, hint=err.strerror or str(err)) from None
+        except ValidationError as err:
+            raise click.FileError(path, hint=f"not a report.json: {err.errors()[0]['msg']}") from None
+    try:
+        merged = merge(reports)
+    except ValueError as err:
+        raise click.UsageError(f"cannot merge: {err}") from None
+    text = to_json(merged)
+    if out_dir is None:
+        click.echo(text, nl=False)
+    else:
+        try:
+            with OutputDir(out_dir, sha256(text.encode()), force) as out:
+                out.claim(["report.json", "report.md"])
+                out.write("report.json", text.encode("utf-8"), sha256(text.encode()))
+                out.write("report.md", to_markdown(merged).encode("utf-8"), sha256(text.encode()))
+        except InbetweenError as err:
+            _fail(err)
+        for line in _table(merged):
+            click.echo(line, err=True)
+    sys.exit(_exit_code(merged, strict))
 
 
 @main.command()

@@ -47,14 +47,31 @@ class RenderPlan:
     frames: np.ndarray
     times: np.ndarray
     formats: tuple[str, ...]
+    shard: tuple[int, int] | None = None
+
+
+def shard_slice(count: int, shard: tuple[int, int]) -> slice:
+    """Frames of shard ``K`` of ``N`` (1-based) among ``count``: contiguous blocks.
+
+    Shard ``K`` gets ``[⌊(K-1)·count/N⌋, ⌊K·count/N⌋)``: the blocks tile the frames in
+    order, differ in size by at most one frame, and need no coordination.
+    """
+    k, n = shard
+    return slice((k - 1) * count // n, k * count // n)
 
 
 def plan(
-    scene: Scene, first: int | None = None, last: int | None = None, formats: tuple[str, ...] = FORMATS
+    scene: Scene,
+    first: int | None = None,
+    last: int | None = None,
+    formats: tuple[str, ...] = FORMATS,
+    shard: tuple[int, int] | None = None,
 ) -> RenderPlan:
-    """Frames ``first..last`` of the scene's range (inclusive) in ``formats``."""
+    """Frames ``first..last`` of the scene's range (inclusive) in ``formats``, or one shard of them."""
     frames = frame_numbers(scene.timing, first, last)
-    return RenderPlan(frames, drawing_times(scene.timing, frames), formats)
+    if shard is not None:
+        frames = frames[shard_slice(frames.shape[0], shard)]
+    return RenderPlan(frames, drawing_times(scene.timing, frames), formats, shard)
 
 
 def encode(frame: Frame, fmt: str) -> bytes:
@@ -92,7 +109,8 @@ def check(
         results = checker.check_many(expand(scene))
     first = int(job.frames[0]) if job.frames.shape[0] else scene.timing.frames[0]
     last = int(job.frames[-1]) if job.frames.shape[0] else scene.timing.frames[1]
-    return Checked(results, build_report(scene_name, (first, last), samples, results))
+    shard = f"{job.shard[0]}/{job.shard[1]}" if job.shard else None
+    return Checked(results, build_report(scene_name, (first, last), samples, results, shard))
 
 
 def overlay_markers(results: list[ConstraintResult], job: RenderPlan) -> dict[int, tuple[Marker, ...]]:
@@ -106,7 +124,9 @@ def overlay_markers(results: list[ConstraintResult], job: RenderPlan) -> dict[in
                 x, y = p.positions[i]
                 ok = bool(p.frame_residuals[i] <= p.tolerance)
                 out[int(f)].append(Marker(float(x), float(y), ok, f"{r.name}: {p.label}"))
-    return {f: tuple(m) for f, m in out.items()}
+    # failing markers last, drawn on top: parts at the same point (attach: point and
+    # tangent) must not hide a red marker under a green one
+    return {f: tuple(sorted(m, key=lambda k: k.ok, reverse=True)) for f, m in out.items()}
 
 
 def scene_hash(scene: Scene) -> str:

@@ -83,6 +83,7 @@ class Report(_Out):
     scene: str
     frames: tuple[int, int] = Field(description="First and last frame measured.")
     samples: int = Field(description="Extra times measured between consecutive drawings.")
+    shard: str | None = Field(None, description="K/N when this is one shard's partial report.")
     summary: Summary
     constraints: list[ConstraintReport]
 
@@ -115,7 +116,11 @@ def summarize(verdicts: list[str]) -> Summary:
 
 
 def build_report(
-    scene: str, frames: tuple[int, int], samples: int, results: list[ConstraintResult]
+    scene: str,
+    frames: tuple[int, int],
+    samples: int,
+    results: list[ConstraintResult],
+    shard: str | None = None,
 ) -> Report:
     """The report of a checked scene."""
     constraints = []
@@ -138,6 +143,7 @@ def build_report(
         scene=scene,
         frames=frames,
         samples=samples,
+        shard=shard,
         summary=summarize([c.verdict for c in constraints]),
         constraints=constraints,
     )
@@ -206,3 +212,84 @@ def report_schema_text() -> str:
     schema = Report.model_json_schema(by_alias=True)
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     return json.dumps(schema, indent=2, sort_keys=True, ensure_ascii=False) + "\n"
+
+
+_ORDER = ("guaranteed", "observed", "violated", "broken-at-keys")
+
+
+def _part_verdict(p: PartReport) -> str:
+    """A part's verdict from its criteria and its largest residual (as the checker decides)."""
+    if not p.criteria["keys"].ok:
+        return "broken-at-keys"
+    within = p.max_residual <= p.tolerance
+    if within and all(c.ok for c in p.criteria.values()):
+        return "guaranteed"
+    return "observed" if within else "violated"
+
+
+def merge(reports: list[Report]) -> Report:
+    """Combine the reports of shards (or frame ranges) into the report of one run.
+
+    The shards must be of the same scene and constraints, with the same samples, and
+    their frame ranges must tile a range without gaps or overlaps. Criteria and the
+    worst keys do not depend on the frames measured; each part's largest residual is
+    the largest of the shards' (the earliest on ties, as in one run), and verdicts and
+    the summary are decided again from those.
+
+    Raises
+    ------
+    ValueError
+        The reports do not fit together.
+    """
+    if not reports:
+        raise ValueError("no reports to merge")
+    ordered = sorted(reports, key=lambda r: r.frames[0])
+    first = ordered[0]
+    for prev, cur in zip(ordered, ordered[1:], strict=False):
+        if cur.frames[0] != prev.frames[1] + 1:
+            gap = "overlap" if cur.frames[0] <= prev.frames[1] else "leave a gap"
+            raise ValueError(
+                f"frames {prev.frames[0]}-{prev.frames[1]} and {cur.frames[0]}-{cur.frames[1]} {gap}"
+            )
+    for r in ordered[1:]:
+        if r.scene != first.scene or r.samples != first.samples:
+            raise ValueError(f"reports of different scenes or samples: {first.scene!r} and {r.scene!r}")
+        if [(c.name, c.kind, [p.label for p in c.parts]) for c in r.constraints] != [
+            (c.name, c.kind, [p.label for p in c.parts]) for c in first.constraints
+        ]:
+            raise ValueError("reports of different constraints (was the scene changed between shards?)")
+    constraints = []
+    for ci, c in enumerate(first.constraints):
+        parts = []
+        for pi, p in enumerate(c.parts):
+            candidates = [r.constraints[ci].parts[pi] for r in ordered]
+            best = max(candidates, key=lambda q: (q.max_residual, -q.worst_t))
+            merged = p.model_copy(
+                update={
+                    "max_residual": best.max_residual,
+                    "worst_frame": best.worst_frame,
+                    "worst_t": best.worst_t,
+                }
+            )
+            parts.append(merged.model_copy(update={"verdict": _part_verdict(merged)}))
+        worst = max(parts, key=lambda q: (_ORDER.index(q.verdict), q.max_residual / q.tolerance))
+        constraints.append(
+            c.model_copy(
+                update={
+                    "verdict": max((q.verdict for q in parts), key=_ORDER.index),
+                    "max_residual": worst.max_residual,
+                    "worst_frame": worst.worst_frame,
+                    "worst_t": worst.worst_t,
+                    "tolerance": worst.tolerance,
+                    "unit": worst.unit,
+                    "parts": parts,
+                }
+            )
+        )
+    return Report(
+        scene=first.scene,
+        frames=(ordered[0].frames[0], ordered[-1].frames[1]),
+        samples=first.samples,
+        summary=summarize([c.verdict for c in constraints]),
+        constraints=constraints,
+    )

@@ -220,7 +220,9 @@ def _parse_yaml(text: str, max_nodes: int, max_depth: int = 64) -> Source:
     except yaml.reader.ReaderError as err:  # a character YAML does not allow (U+FFFE, controls)
         line = text.count("\n", 0, err.position) + 1
         col = err.position - (text.rfind("\n", 0, err.position) + 1) + 1
-        raise SourceError(f"character U+{err.character:04X} is not allowed in a scene file", line, col) from None
+        raise SourceError(
+            f"character U+{err.character:04X} is not allowed in a scene file", line, col
+        ) from None
     try:
         try:
             node = loader.get_single_node()
