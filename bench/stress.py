@@ -57,7 +57,7 @@ def stress_scene(
                     bias=round(float(rng.uniform(-0.5, 0.5)), 2),
                 )
             keys.append(key)
-        color = "#%02x%02x%02x" % tuple(int(c) for c in rng.integers(40, 220, 3))
+        color = "#" + "".join(f"{int(c):02x}" for c in rng.integers(40, 220, 3))
         style: dict[str, Any] = {"stroke": "#202020", "width": 2}
         if closed:
             style["fill"] = color

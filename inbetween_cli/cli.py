@@ -111,14 +111,30 @@ def _limits(items: tuple[str, ...]) -> Any:
         raise click.BadParameter(str(err), param_hint="--limit") from None
 
 
-def _check_work(job: Any, scene: Any, limits: Any) -> None:
-    """Refuse a render that asks for more frames or CV evaluations than the limits."""
+def _check_frames(scene: Any, first: int | None, last: int | None, limits: Any) -> None:
+    """Refuse more frames than the limit before any array of them is made."""
+    from .limits import exceeded
+
+    lo, hi = scene.timing.frames
+    lo = lo if first is None else max(lo, first)
+    hi = hi if last is None else min(hi, last)
+    frames = max(0, hi - lo + 1)
+    if frames > limits.frames:
+        raise InbetweenError(exceeded("frames", frames, limits.frames, "frames"))
+
+
+def _check_work(job: Any, scene: Any, limits: Any, formats: tuple[str, ...] = ()) -> None:
+    """Refuse a render that asks for more frames, CV evaluations or pixels than the limits."""
     from .limits import exceeded
 
     frames = int(job.frames.shape[0])
     cvs = sum(len(c.keys[0].cvs) for c in scene.curves.values())
     if frames > limits.frames:
         raise InbetweenError(exceeded("frames", frames, limits.frames, "frames"))
+    pixels = scene.canvas.width * scene.canvas.height
+    if "png" in formats and pixels > limits.pixels:
+        what = f"pixels in a PNG frame ({scene.canvas.width:,} × {scene.canvas.height:,})"
+        raise InbetweenError(exceeded(what, pixels, limits.pixels, "pixels"))
     if frames * cvs > limits.work:
         what = f"CV evaluations ({frames:,} frames × {cvs:,} CVs)"
         raise InbetweenError(exceeded(what, frames * cvs, limits.work, "work"))
@@ -152,7 +168,7 @@ _limit_option = click.option(
     "limit",
     multiple=True,
     metavar="NAME=N",
-    help="Raise a resource limit: file-size, values, depth, cvs, keys, frames, work (see README).",
+    help="Raise a resource limit: file-size, values, depth, cvs, keys, frames, work, pixels (see README).",
 )
 _samples_option = click.option(
     "--samples",
@@ -236,8 +252,9 @@ def render(
 
     try:
         loaded = read_scene(scene, limits=limits)
+        _check_frames(loaded.scene, first, last, limits)
         job = plan(loaded.scene, first, last, formats, shard_k_n)
-        _check_work(job, loaded.scene, limits)
+        _check_work(job, loaded.scene, limits, formats)
         if job.frames.shape[0] == 0:
             lo, hi = loaded.scene.timing.frames
             if shard_k_n is not None:
@@ -316,6 +333,7 @@ def validate(
     for path in scenes:
         try:
             loaded = read_scene(path, limits=limits)
+            _check_frames(loaded.scene, first, last, limits)
             job = plan(loaded.scene, first, last)
             _check_work(job, loaded.scene, limits)
         except SceneError as err:

@@ -13,6 +13,7 @@ cvs           2,000,000    control vertices over all curves and keys
 keys          100,000      keys over all curves
 frames        100,000      output frames of one render
 work          2e9          CV evaluations of one render: frames × CVs of one frame
+pixels        100,000,000  pixels of one PNG frame: canvas width × height
 ============  ===========  ==========================================================
 """
 
@@ -32,6 +33,7 @@ class Limits:
     keys: int = 100_000
     frames: int = 100_000
     work: int = 2_000_000_000
+    pixels: int = 100_000_000
 
     def with_overrides(self, items: list[str] | tuple[str, ...]) -> Limits:
         """These limits with ``NAME=N`` overrides applied.

@@ -74,6 +74,8 @@ class OutputDir:
     force: bool = False
     entries: dict[str, dict[str, Any]] = field(default_factory=dict)
     _locked: bool = False
+    #: Entries changed since the manifest was last saved (a refused render saves nothing).
+    _dirty: bool = False
 
     # --- lifetime ----------------------------------------------------------------------
 
@@ -89,7 +91,8 @@ class OutputDir:
 
     def __exit__(self, *exc: object) -> None:
         try:
-            self.flush()
+            if self._dirty:
+                self.flush()
         except RenderError:
             if exc[0] is None:
                 raise
@@ -200,16 +203,19 @@ class OutputDir:
         """Record ``(name, inputs)`` as about to be written, and save the manifest."""
         for name, inputs in names:
             self.entries[name] = {"inputs": inputs, "sha256": None}
+        self._dirty = True
         self.flush()
 
     def record(self, name: str, digest: str, inputs: str) -> None:
         """Record a file written elsewhere (by a worker process)."""
         self.entries[name] = {"inputs": inputs, "sha256": digest}
+        self._dirty = True
 
     def write(self, name: str, data: bytes, inputs: str) -> None:
         """Write one file atomically and record it."""
         write_atomic(os.path.join(self.path, name), data)
         self.entries[name] = {"inputs": inputs, "sha256": sha256(data)}
+        self._dirty = True
 
     def flush(self) -> None:
         """Save the manifest atomically."""
@@ -221,3 +227,4 @@ class OutputDir:
         write_atomic(
             os.path.join(self.path, MANIFEST), (json.dumps(doc, indent=1, sort_keys=True) + "\n").encode()
         )
+        self._dirty = False

@@ -149,6 +149,7 @@ def rewrite(text: str, source: Source, scene: Scene, keys: dict[str, np.ndarray]
     ValueError
         A changed value has no recorded position (cannot happen for parsed text).
     """
+    source.resolve()  # JSON positions are read on first use
     edits: list[tuple[int, int, str]] = []
     for name, curve in scene.curves.items():
         for k, key in enumerate(curve.keys):

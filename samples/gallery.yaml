@@ -1,6 +1,6 @@
 # yaml-language-server: $schema=../schemas/scene.schema.json
-# A gallery of every spatial basis, one per cell of a 3 × 3 grid, each animated with a
-# different interpolation method (read left to right, top to bottom):
+# A gallery of every spatial basis, one per cell of a 3 × 3 grid, together using all six
+# interpolation methods (read left to right, top to bottom):
 #   bolt    bezier degree 1 (a polyline written as Bézier)   step: flickers every 6 frames
 #   rope    bezier degree 2, open                            linear: flaps through straight
 #   blob    bezier degree 5, closed (drawn flattened)         catmull-rom: morphs and loops

@@ -23,6 +23,7 @@ tolerance on every frame and sample), ``violated``, ``broken-at-keys``.
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass
 from math import degrees as to_degrees
 from math import radians
@@ -50,6 +51,10 @@ LINEARITY_EPS = 1e-9
 MAX_CONDITION = 1e10
 #: Measured times per block in detection: bounds memory (block × CVs of the scene).
 DETECT_BLOCK = 256
+#: Tracks whose measured weights are kept (least recently used dropped): each is
+#: (probe times × keys), and the probe holds every drawing time of the scene, so an
+#: unbounded cache would grow with frames × tracks.
+WEIGHTS_CACHE = 32
 #: Points sampled per segment to measure inclusion.
 INCLUSION_SAMPLES = 16
 
@@ -180,7 +185,9 @@ class Checker:
         self.key_cvs = rig.cvs(self.key_times)
         self._block: tuple[int, int, dict[str, Array]] | None = None
         self.scale_floor = scale_floor
-        self._weights: dict[tuple[Track, tuple[float, ...]], Array] = {}
+        self._weights: OrderedDict[Track, Array] = OrderedDict()
+        self._superposition: dict[Track, float] = {}
+        self._rows: dict[tuple[str, int, float, int], Array] = {}
         span = np.concatenate([whole, self.key_times])
         self.probe = np.unique(np.concatenate([span, np.linspace(span.min(), span.max(), 97)]))
 
@@ -200,7 +207,10 @@ class Checker:
         basis = self.rig.curves[where.curve].basis
         cvs = self.cvs_at(where.curve, idx)
         if where.moving is None:
-            row = basis.matrix(np.array([where.seg]), np.array([where.local]), order)[0]
+            key = (where.curve, int(where.seg), float(where.local), order)
+            row = self._rows.get(key)
+            if row is None:  # a fixed parameter: the same row at every time
+                row = self._rows[key] = basis.matrix(np.array([where.seg]), np.array([where.local]), order)[0]
             return np.einsum("n,mnd->md", row, cvs)
         return np.einsum("mn,mnd->md", where.rows(basis, t, order), cvs)
 
@@ -238,7 +248,7 @@ class Checker:
     def _mapped(self, part: Part, eb: Array) -> Array:
         if part.matrix is None:
             return eb
-        return eb @ np.array(part.matrix).T
+        return np.einsum("md,ed->me", eb, np.array(part.matrix, dtype=np.float64))  # row-stable, not BLAS
 
     # --- residuals ---------------------------------------------------------------------
 
@@ -295,24 +305,43 @@ class Checker:
 
     def measured_weights(self, track: Track) -> Array:
         """What the method does to unit data: ``interpolate(track, I)`` at the probe times."""
-        key = (track, tuple(self.probe.tolist()))
-        if key not in self._weights:
-            k = len(track.times)
-            self._weights[key] = trajectory.interpolate(track, np.eye(k), self.probe)
-        return self._weights[key]
+        found = self._weights.get(track)
+        if found is None:
+            found = self._probe(track)
+        self._weights.move_to_end(track)
+        return found
 
-    def linearity(self, name: str) -> Criterion:
-        """Criterion 4 for one curve's track."""
-        track = self.rig.curves[name].track
+    def superposition_error(self, track: Track) -> float:
+        """``max |f(αx + βy) − (α f(x) + β f(y))|`` at the probe times on random data."""
+        if track not in self._superposition:
+            self._probe(track)
+        return self._superposition[track]
+
+    def _probe(self, track: Track) -> Array:
+        """Measure a track at the probe times: its weights and its superposition error.
+
+        The unit data and the three random data sets are columns of one matrix,
+        interpolated at once: every method acts on each column alone (``clamped``
+        too), so this is the same as four calls.
+        """
         rng = np.random.default_rng(1989)
         k = len(track.times)
         x, y = rng.normal(size=(k, 4)), rng.normal(size=(k, 4))
         alpha, beta = 0.7, -1.3
-        lhs = trajectory.interpolate(track, alpha * x + beta * y, self.probe)
-        rhs = alpha * trajectory.interpolate(track, x, self.probe) + beta * trajectory.interpolate(
-            track, y, self.probe
-        )
-        error = float(np.max(np.abs(lhs - rhs))) if lhs.size else 0.0
+        data = np.concatenate([np.eye(k), alpha * x + beta * y, x, y], axis=1)
+        values = trajectory.interpolate(track, data, self.probe)
+        lhs, fx, fy = values[:, k : k + 4], values[:, k + 4 : k + 8], values[:, k + 8 :]
+        error = float(np.max(np.abs(lhs - (alpha * fx + beta * fy)))) if lhs.size else 0.0
+        self._superposition[track] = error
+        weights = self._weights[track] = values[:, :k].copy()  # not a view: keep k columns only
+        while len(self._weights) > WEIGHTS_CACHE:
+            self._weights.popitem(last=False)
+        return weights
+
+    def linearity(self, name: str) -> Criterion:
+        """Criterion 4 for one curve's track."""
+        track = self.rig.curves[name].track
+        error = self.superposition_error(track)  # computed once per track
         if not np.isfinite(error) or error > LINEARITY_EPS:
             return Criterion(
                 False,
@@ -484,6 +513,35 @@ class Checker:
                 )  # type: ignore[index]
         return out
 
+    def _zero_tangent(self, part: Part, idx: Array, params: dict[str, object]) -> str:
+        """Why a tangent or angle part fails at a key when a tangent there is zero, else ``""``.
+
+        A zero tangent (below the relative floor: a billionth of the largest at the
+        keys; coincident CVs make one) has no direction: an angle with it counts as π,
+        and ``a' = σ b'`` holds only if the other side is zero too.
+        """
+        if part.kind not in ("angle", "derivative"):
+            return ""
+        order = 1 if part.kind == "angle" else part.order
+        what = "tangent" if order == 1 else f"derivative of order {order}"
+        zero = [
+            w.text
+            for w in (part.a, part.b)
+            if w is not None and float(np.linalg.norm(self.side(w, order, idx)[0])) <= float(params["floor"])  # type: ignore[arg-type]
+        ]
+        if not zero:
+            return ""
+        if len(zero) > 1:
+            what, where, verb = (
+                what.replace("tangent", "tangents").replace("derivative", "derivatives"),
+                " and ".join(zero),
+                "are",
+            )
+        else:
+            where, verb = zero[0], "is"
+        why = "no angle is defined (it counts as π)" if part.kind == "angle" else "it has no direction"
+        return f"; the {what} of {where} {verb} zero at {_t(float(self.times[idx][0]))} (coincident CVs?), so {why}"
+
     def judge(self, part: Part) -> tuple[dict[str, object], dict[str, Criterion], float, float]:
         """Inferred parameters, the four criteria, and the worst key (time, residual)."""
         params = self.params(part)
@@ -500,7 +558,8 @@ class Checker:
         else:
             keys_c = Criterion(
                 False,
-                f"fails at the key {_t(t_key)}: residual {_fmt(key_res[kw])} {part.unit} > tolerance {_fmt(part.tolerance)}",
+                f"fails at the key {_t(t_key)}: residual {_fmt(key_res[kw])} {part.unit} > tolerance {_fmt(part.tolerance)}"
+                + self._zero_tangent(part, keys[kw : kw + 1], params),
             )
         unique = [self.linearity(n) for n in part.curves]
         bad = [c for c in unique if not c.ok]
@@ -514,37 +573,55 @@ class Checker:
 
     def detect_parts(
         self, parts: list[Part], params: list[dict[str, object]]
-    ) -> tuple[list[Array], list[Array | None]]:
-        """Residuals (n_detect,) and ``a``-side positions (n_detect, 2) of many parts.
+    ) -> list[tuple[float, int, Array, Array | None]]:
+        """Detection over every measured time, for many parts at once.
+
+        For each part: the largest residual, the index (into :attr:`detect`) of the
+        earliest time where it occurs (``-1`` when nothing was measured), the residual
+        at each output frame (F,) and the ``a``-side position at each output frame
+        (F, 2), or ``None``.
 
         Times are taken in blocks of :data:`DETECT_BLOCK`: the CVs of one block are
-        computed once for all parts, and memory stays flat however many frames.
+        computed once for all parts, only the running maximum and the output frames'
+        values are kept, so memory does not grow with the number of times measured.
         """
-        res = [np.zeros(self.n_detect) for _ in parts]
-        pos: list[Array | None] = [np.zeros((self.n_detect, 2)) if p.a is not None else None for p in parts]
+        best = [(-np.inf, -1) for _ in parts]
+        frame_res = [np.zeros(self.n_frames) for _ in parts]
+        frame_pos: list[Array | None] = [
+            np.zeros((self.n_frames, 2)) if p.a is not None else None for p in parts
+        ]
         for start in range(0, self.n_detect, DETECT_BLOCK):
             stop = min(start + DETECT_BLOCK, self.n_detect)
+            block = slice(start, stop)
+            shown = (self.frame_index >= start) & (self.frame_index < stop)  # frames in this block
+            local = self.frame_index[shown] - start
             self._block = (start, stop, self.rig.cvs(self.times[start:stop]))
             for i, part in enumerate(parts):
-                block = slice(start, stop)
-                res[i][block] = self.residual(part, block, params[i])
-                where = pos[i]
+                r = self.residual(part, block, params[i])
+                w = int(np.argmax(r))  # the earliest among equal maxima (the first NaN, if any)
+                top, at = best[i]
+                if not np.isnan(top) and (r[w] > top or np.isnan(r[w])):  # later blocks: strictly
+                    best[i] = (float(r[w]), start + w)
+                frame_res[i][shown] = r[local]
+                where = frame_pos[i]
                 if where is not None:
-                    where[block] = self.side(part.a, 0, block)[:, :2]  # type: ignore[arg-type]
+                    where[shown] = self.side(part.a, 0, block)[local, :2]  # type: ignore[arg-type]
         self._block = None
-        return res, pos
+        return [(top, at, fr, fp) for (top, at), fr, fp in zip(best, frame_res, frame_pos, strict=True)]
 
     def check_many(self, specs: list[ConstraintSpec] | tuple[ConstraintSpec, ...]) -> list[ConstraintResult]:
         """Check every part of every constraint; detection runs once over all of them."""
         parts = [p for spec in specs for p in spec.parts]
         judged = [self.judge(p) for p in parts]
-        res, pos = self.detect_parts(parts, [j[0] for j in judged])
+        self._weights.clear()  # the criteria are decided; detection does not need them
+        detected = self.detect_parts(parts, [j[0] for j in judged])
         results: list[PartResult] = []
-        for part, (_, criteria, t_key, key_res), r, where in zip(parts, judged, res, pos, strict=True):
+        for part, (_, criteria, t_key, key_res), (top, at, frame_res, where) in zip(
+            parts, judged, detected, strict=True
+        ):
             max_res, worst_t, worst_frame = 0.0, t_key, int(self.frames[0]) if self.n_frames else 0
-            if r.size:
-                w = int(np.argmax(r))  # the earliest time among equal maxima
-                max_res, worst_t = float(r[w]), float(self.detect[w])
+            if at >= 0:
+                max_res, worst_t = top, float(self.detect[at])
                 worst_frame = self.frame_showing(worst_t)
             within = max_res <= part.tolerance
             if not criteria["keys"].ok:
@@ -568,8 +645,8 @@ class Checker:
                     worst_frame,
                     t_key,
                     key_res,
-                    r[self.frame_index] if r.size else r,
-                    where[self.frame_index] if where is not None and r.size else None,
+                    frame_res,
+                    where if at >= 0 else None,
                 )
             )
         out, k = [], 0

@@ -68,7 +68,8 @@ def segment_matrix(degree: int, s: Array, order: int = 0) -> Array:
     """
     if order > degree:
         return np.zeros((np.asarray(s).shape[0], degree + 1))
-    return bernstein(degree - order, s) @ difference_matrix(degree, order)
+    # einsum, not BLAS: a row must not depend on the other rows asked for with it
+    return np.einsum("mj,jn->mn", bernstein(degree - order, s), difference_matrix(degree, order))
 
 
 def segment_count(degree: int, count: int, closed: bool) -> int:

@@ -124,4 +124,5 @@ def basis_matrix(knots: Array, degree: int, span: IntArray, x: Array, order: int
     cols = (span - order - p)[:, None] + np.arange(p + 1)
     out = np.zeros((m, chain.shape[0]))
     np.put_along_axis(out, cols, local, axis=1)
-    return out @ chain
+    # einsum, not BLAS: a row must not depend on the other rows asked for with it
+    return np.einsum("mj,jn->mn", out, chain)

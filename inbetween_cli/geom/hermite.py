@@ -33,7 +33,8 @@ def basis(s: Array) -> Array:
     """Hermite basis ``[h1, h2, h3, h4]`` at ``s``; shape (m, 4)."""
     s = np.asarray(s, dtype=np.float64)
     power = np.stack([s**3, s**2, s, np.ones_like(s)], axis=1)
-    return power @ HERMITE.T
+    # einsum, not BLAS: a row must not depend on the other rows asked for with it
+    return np.einsum("mj,ij->mi", power, HERMITE)
 
 
 def weights(seg: IntArray, s: Array, t_out: Array, t_in: Array) -> Array:

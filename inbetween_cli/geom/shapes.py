@@ -52,7 +52,8 @@ def signed_area(basis: CurveBasis, cvs: Array) -> Array:
     p = np.einsum("qn,mnd->mqd", value_rows, cvs[..., :2])
     d = np.einsum("qn,mnd->mqd", deriv_rows, cvs[..., :2])
     integrand = p[..., 0] * d[..., 1] - p[..., 1] * d[..., 0]
-    return 0.5 * integrand @ weights
+    # einsum, not BLAS: a curve's area must not depend on the other frames asked for with it
+    return np.einsum("mq,q->m", 0.5 * integrand, weights)
 
 
 def unsigned_angle(u: Array, v: Array) -> Array:

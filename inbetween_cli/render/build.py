@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from ..errors import RenderError
 from ..geom import trajectory
 from ..geom.bezier import flatten
 from ..scene.colors import parse_color
@@ -95,7 +96,10 @@ class FrameBuilder:
         out: dict[str, Array] = {}
         for track, names, mapped, offsets in self._mapped:
             if track.linear:
-                values = trajectory.weights(track, times) @ mapped
+                # einsum, not BLAS (as in trajectory.interpolate): a frame's points must
+                # not depend on which other frames share its block, or --jobs, --frames
+                # and --shard would change the bytes of a frame
+                values = np.einsum("mk,kc->mc", trajectory.weights(track, times), mapped)
                 for i, name in enumerate(names):
                     out[name] = values[:, offsets[i] : offsets[i + 1]].reshape(times.shape[0], -1, 2)
             else:  # nonlinear: interpolate CVs first, then map
@@ -106,7 +110,16 @@ class FrameBuilder:
 
     def frames(self, numbers: NDArray[np.int64], times: Array) -> Iterator[Frame]:
         """Frames for frame ``numbers`` showing the drawings at ``times``."""
-        points = self.points(np.asarray(times, dtype=np.float64))
+        times = np.asarray(times, dtype=np.float64)
+        points = self.points(times)
+        for name, pts in points.items():
+            finite = np.isfinite(pts).all(axis=(1, 2))
+            if not finite.all():  # never write NaN or infinity into a frame
+                i = int(np.argmin(finite))
+                raise RenderError(
+                    f"curve {name!r} has a point that is not a finite number at frame {int(numbers[i])} "
+                    f"(t={times[i]:g}): its keys or their interpolation overflow"
+                )
         canvas = self.scene.canvas
         for i, number in enumerate(numbers):
             paths = []

@@ -16,6 +16,7 @@ import zlib
 
 import numpy as np
 
+from . import clip
 from .frame import Frame, FramePath
 
 
@@ -37,20 +38,57 @@ def _path(path: FramePath):  # type: ignore[no-untyped-def]
     return p
 
 
-def draw(frame: Frame):  # type: ignore[no-untyped-def]
-    """Draw ``frame`` into a new :class:`PIL.Image.Image`.
+def _agg_path(subpaths: list[clip.Subpath]):  # type: ignore[no-untyped-def]
+    import aggdraw
+
+    p = aggdraw.Path()
+    for (x, y), commands, closed in subpaths:
+        p.moveto(x, y)
+        for command in commands:
+            if len(command) == 3:
+                (x1, y1), (x2, y2), (x3, y3) = command
+                p.curveto(x1, y1, x2, y2, x3, y3)
+            else:
+                p.lineto(*command[0])
+        if closed:
+            p.close()
+    return p
+
+
+def _draw_clipped(canvas, path: FramePath, pen, brush, width: int, height: int) -> None:  # type: ignore[no-untyped-def]
+    """Draw a path that reaches far outside the canvas, clipped first (:mod:`.clip`)."""
+    safe = clip.safe_box(width, height)
+    reach = 2.0 + (4.0 * path.style.width if pen is not None else 0.0)  # miter joins: 4 × width
+    reach = min(reach, clip.REACH * max(width, height) / 2)
+    view = (-reach, -reach, width + reach, height + reach)
+    if brush is not None:
+        outline = clip.tame(clip.edges(path.points, path.kind, True), safe, view)
+        filled = clip.fill_outline(outline, safe)
+        if filled is not None:
+            canvas.path(_agg_path([filled]), brush)
+    if pen is not None:
+        outline = clip.tame(clip.edges(path.points, path.kind, path.closed), safe, view)
+        stroked = clip.stroke_outline(outline, safe, path.closed)
+        if stroked:
+            canvas.path(_agg_path(stroked), pen)
+
+
+def raster(frame: Frame) -> tuple[bytes, str]:
+    """Draw ``frame``; its pixels, row-major, and their mode (``"RGB"`` or ``"RGBA"``).
 
     RGB when the background is opaque (smaller files, faster to draw and encode),
-    RGBA otherwise.
+    RGBA otherwise. AGG draws into its own buffer, which is returned as is: drawing
+    into a Pillow image instead costs three copies of the frame (the image into
+    AGG's buffer, back on ``flush``, then out again for the encoder) for the same
+    pixels.
     """
     import aggdraw
-    from PIL import Image
 
     background = frame.background or (0, 0, 0, 0)
     mode = "RGB" if background[3] == 255 else "RGBA"
-    image = Image.new(mode, (frame.width, frame.height), background[: len(mode)])
-    canvas = aggdraw.Draw(image)
+    canvas = aggdraw.Draw(mode, (frame.width, frame.height), tuple(background[: len(mode)]))
     canvas.setantialias(True)
+    safe = clip.safe_box(frame.width, frame.height)
     for path in frame.paths:
         style = path.style
         brush = aggdraw.Brush(style.fill[:3], style.fill[3]) if style.fill else None
@@ -58,22 +96,33 @@ def draw(frame: Frame):  # type: ignore[no-untyped-def]
         if brush is None and pen is None:
             continue
         args = [a for a in (pen, brush) if a is not None]
-        canvas.path(_path(path), *args)
+        if clip.within(path.points, safe):
+            canvas.path(_path(path), *args)
+        else:  # reaches far outside the canvas: clipped first (see render.clip)
+            _draw_clipped(canvas, path, pen, brush, frame.width, frame.height)
     for marker in frame.markers:
+        if not (-8 <= marker.x <= frame.width + 8 and -8 <= marker.y <= frame.height + 8):
+            continue  # off the canvas (and AGG cannot place it there)
         color = (0, 160, 0) if marker.ok else (224, 0, 0)
         pen = aggdraw.Pen(color, 2.0)
         canvas.ellipse((marker.x - 4, marker.y - 4, marker.x + 4, marker.y + 4), pen)
-    canvas.flush()
-    return image
+    return canvas.tobytes(), mode
+
+
+def draw(frame: Frame):  # type: ignore[no-untyped-def]
+    """Draw ``frame`` into a new :class:`PIL.Image.Image` (the pixels of :func:`raster`)."""
+    from PIL import Image
+
+    pixels, mode = raster(frame)
+    return Image.frombytes(mode, (frame.width, frame.height), pixels)
 
 
 def _chunk(kind: bytes, data: bytes) -> bytes:
-    return (
-        struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
-    )
+    crc = zlib.crc32(data, zlib.crc32(kind)) & 0xFFFFFFFF
+    return b"".join((struct.pack(">I", len(data)), kind, data, struct.pack(">I", crc)))
 
 
-def _compress(data: bytes, level: int) -> bytes:
+def _compress(data: bytes | np.ndarray, level: int) -> bytes:
     """Zlib stream of ``data``: ISA-L (python-isal) when installed, else the stdlib."""
     try:
         from isal import isal_zlib
@@ -86,29 +135,34 @@ def encode(pixels: bytes, width: int, height: int, channels: int, level: int = 1
     """A PNG file of 8-bit RGB (``channels=3``) or RGBA (4) pixels, row-major.
 
     Every row gets filter type 0 (none) and the image one IDAT chunk compressed at
-    ``level``. Measured on 1920×1080 line art: ISA-L at level 1 takes about a fifth of
-    Pillow's ``compress_level=1`` time and makes smaller files, because Pillow's
-    adaptive row filters cost more than they save on flat colour.
+    ``level``. Measured on 1920×1080 line art (``make bench`` prints the table): ISA-L
+    at level 1 takes about a sixteenth of Pillow's ``compress_level=1`` time and makes
+    smaller files, because Pillow's adaptive row filters cost more than they save on
+    flat colour; the Up and Sub filters make larger files here, zlib-ng at level 1 is
+    slower and larger, ISA-L level 2 is 1 % smaller for a little more time.
 
     Parameters
     ----------
     pixels : bytes
         ``height * width * channels`` bytes.
     """
-    rows = np.empty((height, width * channels + 1), dtype=np.uint8)
+    stride = width * channels
+    rows = np.empty((height, stride + 1), dtype=np.uint8)
     rows[:, 0] = 0
-    rows[:, 1:] = np.frombuffer(pixels, dtype=np.uint8).reshape(height, width * channels)
+    rows[:, 1:] = np.frombuffer(pixels, dtype=np.uint8, count=height * stride).reshape(height, stride)
     color_type = {3: 2, 4: 6}[channels]
     header = struct.pack(">IIBBBBB", width, height, 8, color_type, 0, 0, 0)
-    return (
-        b"\x89PNG\r\n\x1a\n"
-        + _chunk(b"IHDR", header)
-        + _chunk(b"IDAT", _compress(rows.tobytes(), level))
-        + _chunk(b"IEND", b"")
+    return b"".join(
+        (
+            b"\x89PNG\r\n\x1a\n",
+            _chunk(b"IHDR", header),
+            _chunk(b"IDAT", _compress(rows, level)),  # the array itself: no copy to bytes
+            _chunk(b"IEND", b""),
+        )
     )
 
 
 def to_png(frame: Frame, compress_level: int = 1) -> bytes:
-    """PNG file bytes of ``frame`` (see :func:`encode`)."""
-    image = draw(frame)
-    return encode(image.tobytes(), image.width, image.height, len(image.mode), compress_level)
+    """PNG file bytes of ``frame`` (see :func:`raster` and :func:`encode`)."""
+    pixels, mode = raster(frame)
+    return encode(pixels, frame.width, frame.height, len(mode), compress_level)

@@ -141,21 +141,100 @@ def _head(width: int, height: int, background: RGBA | None) -> str:
     return text[: -len("</svg>")]
 
 
+#: Text of ``f / 1000`` after the integer part, trailing zeros cut: "", ".001", ..., ".5".
+_FRACTIONS = [""] + [f".{i:03d}".rstrip("0") for i in range(1, 1000)]
+_FRACTION_OBJECTS = np.array(_FRACTIONS, dtype=object)
+
+
+def _thousandths(values: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """``values`` rounded to thousandths (scaled by 1000), and where that is ``%.3f``'s rounding.
+
+    ``%.3f`` rounds the exact binary value; ``rint(v · 1000)`` agrees except where the
+    scaled value lies within a few ulps of a half (the product may have rounded the
+    other way), and for non-finite or huge values: those are marked inexact.
+    """
+    scaled = values * 1000.0
+    with np.errstate(invalid="ignore"):
+        near_half = np.abs(scaled - np.floor(scaled) - 0.5) <= 4 * np.abs(np.spacing(scaled))
+        exact = ~near_half & (np.abs(scaled) < 1e15)  # False for NaN and infinities too
+    return np.rint(np.where(exact, scaled, 0.0)), exact
+
+
+def fast_numbers(values: NDArray[np.float64]) -> list[str]:
+    """:func:`fmt_numbers`, the same text, vectorized.
+
+    Numbers are rounded to thousandths with numpy (:func:`_thousandths`) and written
+    from their integer part and a table of the 1000 fractions; the few that numpy
+    cannot round as ``%.3f`` does are written by ``%.3f``.
+    """
+    v = np.asarray(values, dtype=np.float64).reshape(-1)
+    q, exact = _thousandths(v)
+    whole, frac = np.divmod(np.abs(q).astype(np.int64), 1000)
+    fractions = _FRACTIONS
+    out = [
+        ("-" if neg else "") + str(w) + fractions[f]
+        for neg, w, f in zip((q < 0).tolist(), whole.tolist(), frac.tolist(), strict=True)
+    ]
+    if not exact.all():
+        for j in np.flatnonzero(~exact).tolist():
+            out[j] = _trim(f"{v[j]:.3f}")
+    return out
+
+
+def _number_fields(values: NDArray[np.float64]) -> list[object] | None:
+    """``(prefix, signed integer part, fraction)`` of each number, flat, for ``%s%d%s``.
+
+    The prefix is ``"-"`` only between -1 and 0 exclusive, where the integer part
+    ``0`` has no sign. ``None`` when a number needs ``%.3f`` (see :func:`_thousandths`).
+    """
+    q, exact = _thousandths(values)
+    if not exact.all():
+        return None
+    negative = q < 0
+    whole, frac = np.divmod(np.abs(q).astype(np.int64), 1000)
+    fields = np.empty((values.shape[0], 3), dtype=object)
+    fields[:, 0] = np.where(negative & (whole == 0), "-", "")
+    fields[:, 1] = np.where(negative, -whole, whole)
+    fields[:, 2] = _FRACTION_OBJECTS[frac]
+    return fields.reshape(-1).tolist()  # type: ignore[no-any-return]
+
+
+@lru_cache(maxsize=64)
+def _frame_template(shapes: tuple[tuple[str, int, bool], ...], number: str) -> str:
+    """Template of every path's data of a frame, one line per path, ``number`` per number."""
+    return "\n".join(_template(kind, n, closed) for kind, n, closed in shapes).replace("%.3f", number)
+
+
+@lru_cache(maxsize=4096)
+def _element_tail(path_id: str, style: PathStyle) -> str:
+    """The attributes of a ``<path>`` after ``d`` (sorted, as svgwrite writes them)."""
+    attrs = {"id": path_id, **dict(_style_attributes(style))}
+    return " ".join(f'{k}="{attrs[k]}"' for k in sorted(attrs)) + " />"
+
+
 def to_svg(frame: Frame) -> str:
     """SVG document text of ``frame``.
 
     svgwrite builds the document (root, view box, background) once per canvas; each
     curve's ``<path>`` is then written directly, attributes in the sorted order
-    svgwrite uses, which is ten times faster than building an element per curve.
+    svgwrite uses (``d`` sorts first), which is ten times faster than building an
+    element per curve. All numbers of the frame are rounded at once with numpy and
+    written by one ``%`` into a template cached per frame layout (:func:`_number_fields`).
     Frames with overlay markers go through :func:`to_svg_reference`.
     """
     if frame.markers:
         return to_svg_reference(frame)
     parts = [_head(frame.width, frame.height, frame.background)]
-    # all path data of the frame trimmed in one pass ("\n" never occurs in path data)
-    datas = _trim("\n".join(_raw_data(p) for p in frame.paths)).split("\n")
-    for path, data in zip(frame.paths, datas, strict=True):
-        attrs = _attributes(path, data)
-        parts.append("<path " + " ".join(f'{k}="{attrs[k]}"' for k in sorted(attrs)) + " />")
+    if frame.paths:
+        shapes = tuple((p.kind, p.points.shape[0], p.closed) for p in frame.paths)
+        values = np.concatenate([p.points.reshape(-1) for p in frame.paths]).astype(np.float64)
+        fields = _number_fields(values)
+        if fields is not None:
+            text = _frame_template(shapes, "%s%d%s") % tuple(fields)
+        else:
+            text = _frame_template(shapes, "%s") % tuple(fast_numbers(values))
+        datas = text.split("\n")
+        for path, data in zip(frame.paths, datas, strict=True):
+            parts.append('<path d="' + data + '" ' + _element_tail(path.id, path.style))
     parts.append("</svg>\n")
     return "".join(parts)

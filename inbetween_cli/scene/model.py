@@ -17,7 +17,11 @@ from pydantic_core import PydanticCustomError
 from ..geom.trajectory import ENDS, METHODS
 from .colors import parse_color
 
-Number = Annotated[float, Field(strict=True, allow_inf_nan=False)]
+#: Largest magnitude of a coordinate, key time, knot, parameter or transform entry, and
+#: of a canvas side and frame number: far beyond any drawing, and small enough that no
+#: product or square the tool computes from these overflows (see the README, Robustness).
+LARGEST = 1_000_000_000
+Number = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-LARGEST, le=LARGEST)]
 Unit = Annotated[float, Field(strict=True, ge=-1.0, le=1.0)]
 Ease = Annotated[float, Field(strict=True, ge=0.0, le=1.0)]
 Method = Literal["step", "linear", "catmull-rom", "tcb", "natural", "clamped"]
@@ -63,11 +67,14 @@ def _color(value: Any) -> Any:
 class Canvas(Model):
     """The drawing area, in scene units (one unit is one PNG pixel); y grows downward."""
 
-    width: Annotated[int, Field(strict=True, gt=0)] = Field(description="Width in pixels.")
-    height: Annotated[int, Field(strict=True, gt=0)] = Field(description="Height in pixels.")
+    width: Annotated[int, Field(strict=True, gt=0, le=LARGEST)] = Field(description="Width in pixels.")
+    height: Annotated[int, Field(strict=True, gt=0, le=LARGEST)] = Field(description="Height in pixels.")
     background: str | None = Field("#ffffff", description="Colour, or none for transparent.")
 
     _bg = field_validator("background", mode="before")(_color)
+
+
+FrameNumber = Annotated[int, Field(ge=-LARGEST, le=LARGEST)]
 
 
 class Timing(Model):
@@ -76,8 +83,8 @@ class Timing(Model):
     fps: Annotated[float, Field(strict=True, gt=0, allow_inf_nan=False)] = Field(
         24.0, description="Frames per second (recorded in the report; key times are in frames)."
     )
-    frames: tuple[int, int] = Field(description="First and last output frame, inclusive.")
-    on: Annotated[int, Field(strict=True, ge=1)] = Field(
+    frames: tuple[FrameNumber, FrameNumber] = Field(description="First and last output frame, inclusive.")
+    on: Annotated[int, Field(strict=True, ge=1, le=LARGEST)] = Field(
         1, description="Hold each computed drawing this many frames (2 = on twos)."
     )
 
@@ -170,7 +177,9 @@ class CurveRef(Model):
     """
 
     curve: str = Field(description="Curve name.")
-    at: Param | dict[float, Param] = Field(description="Where on the curve.")
+    at: Param | dict[Annotated[float, Field(allow_inf_nan=False, ge=-LARGEST, le=LARGEST)], Param] = Field(
+        description="Where on the curve."
+    )
 
     @field_validator("at", mode="before")
     @classmethod

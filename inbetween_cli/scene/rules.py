@@ -247,6 +247,48 @@ def check_constraint(scene: Scene, index: int, c: Any) -> list[tuple[Path, str]]
     return out
 
 
+#: Natural interpolation through keys whose neighbouring intervals differ by more than
+#: this factor is refused: the spline's amplification (its Lebesgue constant, the
+#: condition number of the interpolation) is about half this ratio, so a key moved by
+#: one unit would move some inbetween by half a million units or more.
+MAX_INTERVAL_RATIO = 1e6
+#: Natural interpolation solves a dense keys × keys system; more keys than this in one
+#: natural curve would take gigabytes.
+MAX_NATURAL_KEYS = 2000
+
+
+def check_natural(scene: Scene, name: str, curve: Curve) -> list[tuple[Path, str]]:
+    """Keys of a ``natural`` curve: not too many, and not so close that the spline is ill-conditioned."""
+    if (curve.interpolation.method or scene.interpolation.method) != "natural" or len(curve.keys) < 3:
+        return []
+    here: Path = ("curves", name, "keys")
+    if len(curve.keys) > MAX_NATURAL_KEYS:
+        return [
+            (
+                here,
+                f"natural interpolation of {len(curve.keys):,} keys solves a {len(curve.keys):,}-square system; "
+                f"at most {MAX_NATURAL_KEYS:,} keys per natural curve (or use tcb)",
+            )
+        ]
+    times = [float(k.t) for k in curve.keys]
+    steps = [b - a for a, b in zip(times, times[1:], strict=False)]
+    ratios = [max(a, b) / min(a, b) for a, b in zip(steps, steps[1:], strict=False)]
+    worst = max(range(len(ratios)), key=ratios.__getitem__)
+    if ratios[worst] <= MAX_INTERVAL_RATIO:
+        return []
+    k = worst + 1 if steps[worst] < steps[worst + 1] else worst + 2  # the key ending the short interval
+    short = min(steps[worst], steps[worst + 1])
+    return [
+        (
+            here + (k, "t"),
+            f"t={times[k]:.15g} is only {short:.3g} frames from the key at t={times[k - 1]:.15g}, "
+            f"{ratios[worst]:.3g} times shorter than the interval next to it: natural interpolation through keys "
+            f"this close is ill-conditioned (a key moved by one unit moves an inbetween by about "
+            f"{ratios[worst] / 2:.3g} units); move the keys apart or use another method, e.g. tcb",
+        )
+    ]
+
+
 def check(scene: Scene) -> list[tuple[Path, str]]:
     """Every cross-field problem of ``scene``, in file order."""
     out: list[tuple[Path, str]] = []
@@ -256,7 +298,7 @@ def check(scene: Scene) -> list[tuple[Path, str]]:
             (("timing", "frames"), f"empty frame range: last frame {last} is before first frame {first}")
         )
     for name, curve in scene.curves.items():
-        out.extend(check_curve(name, curve))
+        out.extend(check_curve(name, curve) or check_natural(scene, name, curve))
     if out:
         return out
     for index, constraint in enumerate(scene.constraints):

@@ -61,13 +61,25 @@ def _scalar(tag: str, value: str) -> Any:
             return int(value[2:], 8)
         if value.startswith("0x"):
             return int(value[2:], 16)
-        return int(value, 10)
+        return decimal_int(value)
     if tag == _T + "float":
         low = value.lower().lstrip("+")
         if low in (".inf", "-.inf", ".nan"):
             return float(low.replace(".", ""))
         return float(value)
     return value
+
+
+#: Most digits of a decimal whole number read (Python's own limit, made a clear message).
+MAX_DIGITS = 4300
+
+
+def decimal_int(text: str) -> int:
+    """A decimal whole number, refusing more than :data:`MAX_DIGITS` digits."""
+    digits = len(text.lstrip("+-"))
+    if digits > MAX_DIGITS:
+        raise ValueError(f"a whole number of {digits:,} digits is too long (at most {MAX_DIGITS:,})")
+    return int(text, 10)
 
 
 class SourceError(Exception):
@@ -92,9 +104,26 @@ class Source:
     #: ``spans[path] = (start, end)``: character offsets of each scalar's text, so a
     #: value can be replaced in place without touching anything else.
     spans: dict[Path, tuple[int, int]] = field(default_factory=dict)
+    #: JSON: the text whose positions are read on first use (:meth:`resolve`). Only an
+    #: error message or ``snap`` needs them, and the YAML walk that finds them takes
+    #: seconds on a large file that :mod:`json` reads in milliseconds.
+    deferred: tuple[str, int, int] | None = field(default=None, repr=False, compare=False)
+
+    def resolve(self) -> Source:
+        """Fill the positions of a JSON source (a no-op once done, or for YAML)."""
+        if self.deferred is not None:
+            (text, max_nodes, max_depth), self.deferred = self.deferred, None
+            try:
+                positioned = _parse_yaml(text, max_nodes, max_depth)
+            except (SourceError, yaml.YAMLError, RecursionError):
+                return self
+            self.positions, self.key_positions = positioned.positions, positioned.key_positions
+            self.spans = positioned.spans
+        return self
 
     def locate(self, path: Path, key: bool = False) -> tuple[int, int]:
         """Position of ``path``, or of its nearest ancestor that has one."""
+        self.resolve()
         table = self.key_positions if key else self.positions
         for end in range(len(path), -1, -1):
             hit = table.get(path[:end]) or self.positions.get(path[:end])
@@ -176,11 +205,11 @@ def parse(text: str, kind: str, max_nodes: int = 1_000_000, max_depth: int = 64)
         # every position.
         positions_text = text.replace("\t", " ")
         try:
-            data = json.loads(text, object_pairs_hook=_json_object)
+            data = json.loads(text, object_pairs_hook=_json_object, parse_int=decimal_int)
         except json.JSONDecodeError as err:
             raise SourceError(err.msg, err.lineno, err.colno) from None
-        except _DuplicateKey as err:
-            try:  # the YAML walk reports the same duplicate, with its position
+        except ValueError as err:  # a duplicate key, a number too long
+            try:  # the YAML walk reports the same problem, with its position
                 _parse_yaml(positions_text, max_nodes, max_depth)
             except SourceError as located:
                 if located.message == str(err):
@@ -190,11 +219,7 @@ def parse(text: str, kind: str, max_nodes: int = 1_000_000, max_depth: int = 64)
             raise SourceError(str(err), 1, 1) from None
         except RecursionError:
             raise SourceError(_TOO_DEEP, 1, 1) from None
-        try:
-            positioned = _parse_yaml(positions_text, max_nodes, max_depth)
-        except (SourceError, yaml.YAMLError, RecursionError):
-            return Source(data)
-        return Source(data, positioned.positions, positioned.key_positions, positioned.spans)
+        return Source(data, deferred=(positions_text, max_nodes, max_depth))  # positions on first use
     return _parse_yaml(text, max_nodes, max_depth)
 
 

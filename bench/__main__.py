@@ -1,0 +1,370 @@
+"""``make bench`` (``python -m bench [--quick]``): every figure of the performance targets.
+
+For the film case (1920×1080, 200 curves of 32 CVs, 5 keys, 48 frames) and a small
+case (640×360, 20 curves): frames/s for SVG only, PNG only and both through
+:func:`inbetween_cli.pipeline.render` (one process); the split of a frame's time,
+timing the functions themselves on the same frames; our per-frame PNG time against
+the floor (Pillow encoding the same frames at ``compress_level=1`` alone); Pillow's
+levels and the zlib encoders against ours; two worker processes against one; peak
+RSS of a render of 240 and of 2,400 frames (each a fresh ``inbetween`` process);
+``inbetween --help`` start-up; and a pass/fail line per target.
+
+Every figure is measured in this run, side by side: times are the best of a few
+repetitions (the least disturbed by other processes), and the load average is
+printed before and after. No test asserts a time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import zlib
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from bench.stress import stress_scene
+from inbetween_cli import pipeline
+from inbetween_cli.outdir import sha256
+from inbetween_cli.output import write_atomic
+from inbetween_cli.render import png, svg
+from inbetween_cli.render.build import FrameBuilder
+from inbetween_cli.scene.model import Scene
+from inbetween_cli.timeline import compile_scene
+
+#: Targets of the "Speed and scale" issue (film case, this machine).
+PNG_FPS_1, PNG_FPS_2, FLOOR_RATIO, SVG_FPS, DETECT_SHARE, RSS_GROWTH, HELP_SECONDS = (
+    15.0,
+    25.0,
+    1.5,
+    150.0,
+    0.05,
+    0.10,
+    0.3,
+)
+
+
+@dataclass
+class Case:
+    """A benchmark case: the stress scene at one size."""
+
+    name: str
+    n: int
+    width: int
+    height: int
+    frames: int
+
+    def data(self, frames: int | None = None) -> dict[str, Any]:
+        return stress_scene(n=self.n, width=self.width, height=self.height, frames=frames or self.frames)
+
+    def scene(self) -> Scene:
+        return Scene.model_validate(self.data())
+
+
+def best(fn: Callable[[], object], repeat: int) -> float:
+    """Least wall time of ``repeat`` calls of ``fn``, in seconds."""
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return min(times)
+
+
+def load() -> str:
+    one, five, _ = os.getloadavg()
+    return f"load average {one:.2f} (1 min), {five:.2f} (5 min) on {os.cpu_count()} cores"
+
+
+def render_time(scene: Scene, formats: tuple[str, ...], jobs: int, repeat: int) -> float:
+    """Best wall time of ``pipeline.render`` of every frame into a fresh folder."""
+    rig = compile_scene(scene)
+    job = pipeline.plan(scene, formats=formats)
+
+    def once() -> None:
+        folder = tempfile.mkdtemp(prefix="inbetween-bench-")
+        try:
+            pipeline.render(scene, folder, job, rig=rig, jobs=jobs)
+        finally:
+            shutil.rmtree(folder, ignore_errors=True)
+
+    return best(once, repeat)
+
+
+def split(scene: Scene, repeat: int) -> dict[str, float]:
+    """Seconds per frame of each stage, timing the functions on the same frames."""
+    rig = compile_scene(scene)
+    builder = FrameBuilder(scene, rig)
+    job = pipeline.plan(scene)
+    n = job.frames.shape[0]
+    out: dict[str, float] = {}
+
+    out["interpolate (Rig.cvs: W @ keys)"] = best(lambda: rig.cvs(job.times), repeat) / n
+    out["evaluate (FrameBuilder.points)"] = best(lambda: builder.points(job.times), repeat) / n
+    frames = list(builder.frames(job.frames, job.times))
+    out["frames (FrameBuilder.frames)"] = (
+        best(lambda: list(builder.frames(job.frames, job.times)), repeat) / n
+    )
+    out["detect (pipeline.check)"] = best(lambda: pipeline.check(scene, "bench", job, rig=rig), repeat) / n
+    out["svg (svg.to_svg)"] = best(lambda: [svg.to_svg(f) for f in frames], repeat) / n
+    rasters = [png.raster(f) for f in frames]
+    out["draw (png.raster)"] = best(lambda: [png.raster(f) for f in frames], repeat) / n
+    w, h = scene.canvas.width, scene.canvas.height
+    files = [png.encode(p, w, h, len(m)) for p, m in rasters]
+    out["encode (png.encode)"] = best(lambda: [png.encode(p, w, h, len(m)) for p, m in rasters], repeat) / n
+    folder = tempfile.mkdtemp(prefix="inbetween-bench-")
+    try:
+
+        def write() -> None:
+            for i, data in enumerate(files):
+                write_atomic(os.path.join(folder, f"f{i}.png"), data)
+                sha256(data)
+
+        out["write (write_atomic + SHA-256)"] = best(write, repeat) / n
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+    return out
+
+
+def encoders(scene: Scene, count: int, repeat: int) -> tuple[list[tuple[str, float, float]], float]:
+    """(name, ms per frame, MB per frame) of PNG encoders on the same drawn frames; the floor."""
+    from PIL import Image
+
+    rig = compile_scene(scene)
+    job = pipeline.plan(scene)
+    frames = list(FrameBuilder(scene, rig).frames(job.frames[:count], job.times[:count]))
+    rasters = [png.raster(f) for f in frames]
+    w, h = scene.canvas.width, scene.canvas.height
+    images = [Image.frombytes(m, (w, h), p) for p, m in rasters]
+    rows = []
+    for p, _ in rasters:
+        px = np.frombuffer(p, dtype=np.uint8).reshape(h, -1)
+        r = np.zeros((h, px.shape[1] + 1), dtype=np.uint8)
+        r[:, 1:] = px
+        rows.append(r)
+
+    def measure(name: str, fn: Callable[[Any], bytes], items: list[Any]) -> float:
+        sizes: list[int] = []
+        t = best(lambda: sizes.extend(len(fn(x)) for x in items), repeat) / len(items)
+        table.append((name, t * 1000, sizes[-1] / 1e6))
+        return t
+
+    def pil(level: int) -> Callable[[Any], bytes]:
+        def save(image: Any) -> bytes:
+            buf = io.BytesIO()
+            image.save(buf, format="PNG", compress_level=level)
+            return buf.getvalue()
+
+        return save
+
+    table: list[tuple[str, float, float]] = []
+    floor = 0.0
+    for level in (0, 1, 6):
+        t = measure(f"Pillow compress_level={level}", pil(level), images)
+        floor = t if level == 1 else floor
+    measure(
+        "ours: png.encode (filter none, ISA-L level 1)", lambda r: png.encode(r[0], w, h, len(r[1])), rasters
+    )
+    from isal import isal_zlib
+
+    for level in (0, 2, 3):
+        measure(
+            f"  same rows, ISA-L level {level} (IDAT only)",
+            lambda r, lv=level: isal_zlib.compress(r, lv),
+            rows,
+        )
+    try:
+        from zlib_ng import zlib_ng
+
+        for level in (1, 2):
+            measure(
+                f"  same rows, zlib-ng level {level} (IDAT only)",
+                lambda r, lv=level: zlib_ng.compress(r, lv),
+                rows,
+            )
+    except ImportError:
+        table.append(("  zlib-ng: not installed (pip install zlib-ng)", float("nan"), float("nan")))
+    measure("  same rows, zlib level 1 (IDAT only)", lambda r: zlib.compress(r, 1), rows)
+    return table, floor
+
+
+#: Runs ``argv[1:]`` and prints its peak RSS (kB) and exit status. A small process of
+#: its own, because a child's peak RSS on Linux starts from the RSS of the process
+#: that forked it, which for this benchmark is hundreds of megabytes of frames.
+_WRAPPER = """
+import os, subprocess, sys
+proc = subprocess.Popen(sys.argv[1:], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+_, status, usage = os.wait4(proc.pid, 0)
+print(usage.ru_maxrss, os.waitstatus_to_exitcode(status))
+"""
+
+
+def child_peak_rss(args: list[str]) -> tuple[float, float]:
+    """(peak RSS in MB, wall seconds) of a fresh ``python -m inbetween_cli ARGS``."""
+    start = time.perf_counter()
+    done = subprocess.run(
+        [sys.executable, "-c", _WRAPPER, sys.executable, "-m", "inbetween_cli", *args],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
+    seconds = time.perf_counter() - start
+    rss, code = (int(x) for x in done.stdout.split())
+    if code not in (0, 1):
+        raise RuntimeError(f"inbetween {' '.join(args)} exited {code}")
+    return rss / 1024, seconds
+
+
+def memory(case: Case, counts: tuple[int, int], fmt: str, work: str) -> list[tuple[int, float, float]]:
+    out = []
+    for count in counts:
+        path = os.path.join(work, f"{case.name}-{count}.json")
+        with open(path, "w", encoding="utf-8") as fh:
+            json.dump(case.data(frames=count), fh)
+        folder = os.path.join(work, f"out-{case.name}-{count}-{fmt}")
+        rss, seconds = child_peak_rss([path, "-o", folder, "--format", fmt, "-q", "--jobs", "1"])
+        shutil.rmtree(folder, ignore_errors=True)
+        out.append((count, rss, seconds))
+    return out
+
+
+def startup(repeat: int) -> float:
+    exe = shutil.which("inbetween", path=os.path.dirname(sys.executable)) or "inbetween"
+    return best(lambda: subprocess.run([exe, "--help"], check=True, stdout=subprocess.DEVNULL), repeat)
+
+
+def verdict(ok: bool) -> str:
+    return "PASS" if ok else "FAIL"
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m bench", description="inbetween performance figures")
+    parser.add_argument("--quick", action="store_true", help="fewer frames and repetitions (about a minute)")
+    args = parser.parse_args(argv)
+    quick = args.quick
+    repeat = 2 if quick else 3
+    film = Case("film", 200, 1920, 1080, 12 if quick else 48)
+    small = Case("small", 20, 640, 360, 48)
+    began = time.perf_counter()
+    print(f"inbetween benchmark{' (--quick)' if quick else ''}: {load()}")
+    print(f"python {sys.version.split()[0]}, numpy {np.__version__}; times are the best of {repeat} runs\n")
+
+    fps: dict[tuple[str, str], float] = {}
+    for case in (film, small):
+        scene = case.scene()
+        n = case.frames
+        print(
+            f"== {case.name}: {case.n} curves × 32 CVs, 5 TCB keys, {n} frames at {case.width}×{case.height}"
+        )
+        for label, formats in (("SVG only", ("svg",)), ("PNG only", ("png",)), ("SVG + PNG", ("svg", "png"))):
+            t = render_time(scene, formats, 1, repeat)
+            fps[case.name, label] = n / t
+            print(f"  {label:<10} {n / t:8.1f} frames/s  ({t / n * 1000:6.2f} ms/frame, one process)")
+        parts = split(scene, repeat)
+        print("  split of a frame's time (each function timed alone on the same frames):")
+        for name, seconds in parts.items():
+            print(f"    {name:<34} {seconds * 1000:7.2f} ms")
+        png_frame = 1 / fps[case.name, "PNG only"]
+        stages = ("frames (FrameBuilder.frames)", "draw (png.raster)", "encode (png.encode)")
+        rest = png_frame - sum(parts[k] for k in (*stages, "write (write_atomic + SHA-256)"))
+        print(f"    {'rest of a PNG render (manifest, ...)':<34} {rest * 1000:7.2f} ms")
+        table, floor = encoders(scene, 8 if quick else 16, repeat)
+        print(f"  PNG encoders on the same {8 if quick else 16} drawn frames:")
+        print(f"    {'encoder':<48} {'ms/frame':>9} {'MB/frame':>9}")
+        for name, ms, mb in table:
+            print(f"    {name:<48} {ms:9.2f} {mb:9.3f}")
+        ratio = png_frame / floor
+        fps[case.name, "floor ratio"] = ratio
+        print(
+            f"  our whole PNG frame {png_frame * 1000:.1f} ms vs the floor (Pillow compress_level=1 alone) "
+            f"{floor * 1000:.1f} ms: ratio {ratio:.2f}"
+        )
+        share = parts["detect (pipeline.check)"] / png_frame
+        fps[case.name, "detect share"] = share
+        print(
+            f"  constraint detection adds {share * 100:.1f} % to a PNG render ({case.n // 2} attachments)\n"
+        )
+
+    film_scene = film.scene()
+    one = render_time(film_scene, ("png",), 1, repeat)
+    two = render_time(film_scene, ("png",), 2, repeat)
+    fps["film", "PNG 1"], fps["film", "PNG 2"] = film.frames / one, film.frames / two
+    print(
+        f"== workers, film case PNG: --jobs 1 {film.frames / one:.1f} frames/s, --jobs 2 {film.frames / two:.1f}"
+    )
+    print(f"  speed-up of 2 workers over 1: {one / two:.2f}×\n")
+
+    work = tempfile.mkdtemp(prefix="inbetween-bench-")
+    try:
+        counts = (24, 240) if quick else (240, 2400)
+        print(
+            f"== peak RSS of a fresh `inbetween` process, {counts[0]} vs {counts[1]} frames (scene load included)"
+        )
+        growth = []
+        for case, fmt, why in (
+            (film, "svg", "film case, SVG (PNG at 1080p would take minutes)"),
+            (small, "png", "small case, PNG"),
+        ):
+            rows = memory(case, counts, fmt, work)
+            (n0, r0, s0), (n1, r1, s1) = rows
+            growth.append((r1 - r0) / r0)
+            print(
+                f"  {why}: {n0} frames {r0:.1f} MB ({s0:.1f} s), {n1} frames {r1:.1f} MB ({s1:.1f} s): "
+                f"{(r1 - r0) / r0 * 100:+.1f} %"
+            )
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    help_time = startup(5)
+    print(f"\n== start-up: `inbetween --help` {help_time * 1000:.0f} ms (best of 5)\n")
+
+    print("== targets (film case, this machine)")
+    checks = [
+        (
+            f"PNG 1920×1080, one process ≥ {PNG_FPS_1:g} frames/s",
+            fps["film", "PNG 1"],
+            fps["film", "PNG 1"] >= PNG_FPS_1,
+        ),
+        (
+            f"PNG 1920×1080, two processes ≥ {PNG_FPS_2:g} frames/s",
+            fps["film", "PNG 2"],
+            fps["film", "PNG 2"] >= PNG_FPS_2,
+        ),
+        (
+            f"PNG per-frame time ≤ {FLOOR_RATIO:g}× the floor, one process",
+            fps["film", "floor ratio"],
+            fps["film", "floor ratio"] <= FLOOR_RATIO,
+        ),
+        (
+            f"SVG only, one process ≥ {SVG_FPS:g} frames/s",
+            fps["film", "SVG only"],
+            fps["film", "SVG only"] >= SVG_FPS,
+        ),
+        (
+            f"constraint detection ≤ {DETECT_SHARE * 100:g} % of a PNG render",
+            fps["film", "detect share"] * 100,
+            fps["film", "detect share"] <= DETECT_SHARE,
+        ),
+        (
+            f"peak RSS, {counts[1]} frames within {RSS_GROWTH * 100:g} % of {counts[0]}",
+            max(growth) * 100,
+            max(growth) <= RSS_GROWTH,
+        ),
+        (f"`inbetween --help` < {HELP_SECONDS:g} s", help_time, help_time < HELP_SECONDS),
+    ]
+    for name, value, ok in checks:
+        print(f"  {verdict(ok)}  {name:<52} measured {value:.3g}")
+    print(f"\n{load()}; the run took {time.perf_counter() - began:.0f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,135 @@
+"""Every sample's constraint verdicts, exactly, and why the not-guaranteed ones are not.
+
+Each file in ``samples/`` must be listed in :data:`EXPECTED` (a new sample cannot go
+untested). The verdicts are the checker's over the scene's whole frame range with the
+default extra samples, as ``inbetween validate`` prints them; for every part that is
+not guaranteed, :data:`REASONS` names the one criterion that fails and a phrase of
+its reason.
+"""
+
+from __future__ import annotations
+
+from functools import cache
+from pathlib import Path
+
+import pytest
+
+from inbetween_cli.constraints.check import ConstraintResult
+from inbetween_cli.pipeline import check, plan
+from inbetween_cli.scene.load import read_scene
+from inbetween_cli.snap import snap_keys
+
+SAMPLES = Path(__file__).resolve().parent.parent / "samples"
+
+#: sample file → {constraint name: verdict}
+EXPECTED: dict[str, dict[str, str]] = {
+    "mickey.yaml": {"nose-on-head": "guaranteed", "head-area": "violated"},
+    "mickey-b1.yaml": {"nose-on-head": "violated"},
+    "clamped.yaml": {"boat-on-sea": "violated"},
+    "tcb-mismatch.yaml": {"tail-on-body": "violated"},
+    "fillet.yaml": {"ramp-fillet": "guaranteed"},
+    "t-junction.yaml": {"branch-on-stem": "guaranteed"},
+    "intersection.yaml": {"sails-cross": "guaranteed"},
+    "two-point-loop.yaml": {"handle-on-mug": "guaranteed"},
+    "join.yaml": {"hammock": "guaranteed"},
+    "angle-distance.yaml": {
+        "rod-on-roof": "guaranteed",
+        "rod-on-bob": "guaranteed",
+        "bob-distance": "guaranteed",
+        "bob-angle": "guaranteed",
+    },
+    "angle-distance-free.yaml": {
+        "rod-on-ceiling": "guaranteed",
+        "rod-on-bob": "guaranteed",
+        "bob-distance": "violated",
+        "bob-angle": "violated",
+    },
+    "bouncing-ball.yaml": {},
+    "gallery.yaml": {},
+    "walk-cycle.json": {},
+}
+
+#: (sample, constraint) → (the criterion that fails, a phrase of its reason), for every
+#: part of the constraint that is not guaranteed.
+REASONS: dict[tuple[str, str], tuple[str, str]] = {
+    ("mickey.yaml", "head-area"): ("linear", "quadratic in the CVs"),
+    ("mickey-b1.yaml", "nose-on-head"): ("linear", "the parameter of head moves between keys"),
+    ("clamped.yaml", "boat-on-sea"): ("unique", "superposition on random data fails"),
+    ("tcb-mismatch.yaml", "tail-on-body"): ("conformity", "different tension at t=24 (0.2 vs 0)"),
+    ("angle-distance-free.yaml", "bob-distance"): ("linear", "restricted form a = b + τ"),
+    ("angle-distance-free.yaml", "bob-angle"): ("linear", "restricted form a' = σ·Rot(φ)·b'"),
+}
+
+#: Samples that ``inbetween snap`` would change: their keys meet the angle and distance
+#: values but not the restricted forms, which snap imposes (the first key's offset and
+#: rotation). Every other sample is a fixed point of snap.
+NOT_SNAPPED = {"angle-distance-free.yaml"}
+
+
+@cache
+def results(name: str) -> dict[str, ConstraintResult]:
+    """The checker's results of one sample, by constraint name."""
+    scene = read_scene(SAMPLES / name).scene
+    return {r.name: r for r in check(scene, name, plan(scene)).results}
+
+
+def test_every_sample_is_listed() -> None:
+    files = {p.name for p in SAMPLES.iterdir() if p.is_file()}
+    assert files == set(EXPECTED), "add new samples to EXPECTED (and remove deleted ones)"
+
+
+def test_reasons_name_not_guaranteed_constraints_only() -> None:
+    not_guaranteed = {(s, c) for s, cs in EXPECTED.items() for c, v in cs.items() if v != "guaranteed"}
+    assert set(REASONS) == not_guaranteed
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_verdicts(name: str) -> None:
+    got = {n: r.verdict for n, r in results(name).items()}
+    assert got == EXPECTED[name]
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_guaranteed_parts_meet_every_criterion(name: str) -> None:
+    for cname, result in results(name).items():
+        if result.verdict != "guaranteed":
+            continue
+        for part in result.parts:
+            failed = {k: c.reason for k, c in part.criteria.items() if not c.ok}
+            assert not failed, f"{cname}: {part.label}: {failed}"
+            assert part.max_residual <= 1e-6 * part.tolerance  # round-off level: the theorem
+
+
+@pytest.mark.parametrize(("name", "cname"), sorted(REASONS), ids=lambda v: v)
+def test_not_guaranteed_reason(name: str, cname: str) -> None:
+    criterion, phrase = REASONS[(name, cname)]
+    result = results(name)[cname]
+    unguaranteed = [p for p in result.parts if p.verdict != "guaranteed"]
+    assert unguaranteed
+    for part in unguaranteed:
+        failed = {k for k, c in part.criteria.items() if not c.ok}
+        assert failed == {criterion}, f"{part.label}: {failed}"
+        assert phrase in part.criteria[criterion].reason, part.criteria[criterion].reason
+
+
+def test_violations_are_visible() -> None:
+    """The violated samples drift by more than a pixel (or a tenth in relative units)."""
+    for name, cname, least in [
+        ("mickey-b1.yaml", "nose-on-head", 10.0),
+        ("clamped.yaml", "boat-on-sea", 5.0),
+        ("tcb-mismatch.yaml", "tail-on-body", 3.0),
+        ("angle-distance-free.yaml", "bob-distance", 20.0),
+    ]:
+        point = max(p.max_residual for p in results(name)[cname].parts if p.unit == "scene units")
+        assert point > least, (name, cname, point)
+    assert results("mickey.yaml")["head-area"].parts[0].max_residual > 0.1  # the area drops > 10 %
+    assert results("angle-distance-free.yaml")["bob-angle"].parts[0].max_residual > 0.5  # radians
+
+
+@pytest.mark.parametrize("name", sorted(n for n, cs in EXPECTED.items() if cs))
+def test_samples_are_snapped(name: str) -> None:
+    _, moves = snap_keys(read_scene(SAMPLES / name).scene)
+    if name in NOT_SNAPPED:
+        assert moves, "snap no longer imposes the restricted forms: snap this sample"
+    else:
+        assert moves == [], f"run: inbetween snap samples/{name} --in-place"
