@@ -6,8 +6,11 @@ linear parts whose ``a`` side is on that curve are stacked into ``A Δ = T - A X
 ``b`` sides at the key's time) and solved for the minimum-norm change ``Δ``
 (:func:`~.geom.linmap.min_norm_correction`). Quantities inferred from the first key
 (tangent scale ``σ``, angle rotation, distance offset) are taken from the scene as
-written; an angle's rotation is set to exactly ``degrees`` and a distance's offset to
-exactly ``value``.
+written. An angle or distance whose keys are within 1 % of its restricted form gets that
+form exactly (the first key's rotation and magnitude ratio, or offset, turned to
+exactly ``degrees`` or stretched to exactly ``value``): it becomes a linear constraint.
+Farther from it, snap only makes the value hold in each key, keeping each key's own
+direction and length.
 
 The new text is the input with only the numbers that moved replaced in place, so
 comments, order and style are kept.
@@ -84,6 +87,9 @@ def snap_keys(scene: Scene) -> tuple[dict[str, np.ndarray], list[Move]]:
         if p.a is not None and _snappable(p, rig.curves[p.a.curve].dim)  # area, inside, outside: no a side
     ]
     params = {id(p): checker.params(p) for p in parts}
+    for p in parts:
+        if p.kind in ("angle", "distance"):
+            params[id(p)]["restricted"] = _near_restricted(checker, p, params[id(p)])
     keys = {name: c.keys.copy() for name, c in rig.curves.items()}
     moves: list[Move] = []
     for name in _order(scene, parts):
@@ -131,11 +137,46 @@ def _target(part: Part, params: dict[str, Any], rig: Any, t: float) -> tuple[np.
     elif part.kind == "derivative":
         target = params["sigma"] * (eb if part.matrix is None else np.array(part.matrix) @ eb)
     elif part.kind == "angle":
-        phi = copysign(radians(float(part.degrees)), params.get("phi", 0.0) or 1.0)  # type: ignore[arg-type]
-        target = params["sigma"] * (shapes.rotation(phi) @ eb)
-    else:  # distance: a = b + τ
+        if params["restricted"]:  # a' = σ Rot(±θ) b' with the first key's σ and sign
+            phi = copysign(radians(float(part.degrees)), params.get("phi", 0.0) or 1.0)  # type: ignore[arg-type]
+            target = params["sigma"] * (shapes.rotation(phi) @ eb)
+        else:  # this key's own sign and length of a', turned to exactly θ from b'
+            ea = row @ rig.curves[a.curve].cvs(time)[0]  # type: ignore[union-attr]
+            turn = shapes.signed_angle(ea[None, :2], eb[None, :2])[0] or 1.0
+            phi = copysign(radians(float(part.degrees)), turn)  # type: ignore[arg-type]
+            length = float(np.linalg.norm(eb))
+            target = (float(np.linalg.norm(ea)) / length if length else 0.0) * (shapes.rotation(phi) @ eb)
+    elif params["restricted"]:  # distance, restricted form: a = b + τ
         target = eb + np.asarray(params["offset"])
+    else:  # distance: along this key's own direction, at exactly the distance
+        ea = row @ rig.curves[a.curve].cvs(time)[0]  # type: ignore[union-attr]
+        gap = ea - eb
+        length = float(np.linalg.norm(gap))
+        direction = (
+            gap / length if length else np.asarray(params["offset"]) / max(float(params["value"]), 1e-300)
+        )
+        target = eb + float(params["value"]) * direction
     return row, target
+
+
+#: How close (relative) the keys must be to an angle's or distance's restricted form
+#: for snap to impose that form (making the part linear, hence guaranteed); farther
+#: away, snap only makes the value hold in each key.
+RESTRICTED_NEAR = 1e-2
+
+
+def _near_restricted(checker: Checker, part: Part, params: dict[str, Any]) -> bool:
+    """Whether every key is within :data:`RESTRICTED_NEAR` of the part's restricted form."""
+    keys = checker.key_index(part.curves)
+    if part.kind == "angle":
+        ea = checker.side(part.a, 1, keys)  # type: ignore[arg-type]
+        eb = checker.side(part.b, 1, keys)  # type: ignore[arg-type]
+        target = params["sigma"] * eb @ shapes.rotation(float(params.get("phi", 0.0))).T
+        size = np.maximum(np.linalg.norm(ea, axis=1), 1e-300)
+        return bool(np.all(np.linalg.norm(ea - target, axis=1) / size <= RESTRICTED_NEAR))
+    gap = checker.side(part.a, 0, keys) - checker.side(part.b, 0, keys)  # type: ignore[arg-type]
+    scale = max(float(params["value"]), float(np.linalg.norm(params["offset"])), 1e-300)
+    return bool(np.all(np.linalg.norm(gap - np.asarray(params["offset"]), axis=1) / scale <= RESTRICTED_NEAR))
 
 
 def rewrite(text: str, source: Source, scene: Scene, keys: dict[str, np.ndarray]) -> str:

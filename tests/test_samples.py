@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 from inbetween_cli.constraints.check import ConstraintResult
-from inbetween_cli.pipeline import check, plan
+from inbetween_cli.pipeline import check, overlay_markers, plan
 from inbetween_cli.scene.load import read_scene
 from inbetween_cli.snap import snap_keys
 
@@ -59,12 +59,6 @@ REASONS: dict[tuple[str, str], tuple[str, str]] = {
     ("angle-distance-free.yaml", "bob-distance"): ("linear", "restricted form a = b + τ"),
     ("angle-distance-free.yaml", "bob-angle"): ("linear", "restricted form a' = σ·Rot(φ)·b'"),
 }
-
-#: Samples that ``inbetween snap`` would change: their keys meet the angle and distance
-#: values but not the restricted forms, which snap imposes (the first key's offset and
-#: rotation). Every other sample is a fixed point of snap.
-NOT_SNAPPED = {"angle-distance-free.yaml"}
-
 
 @cache
 def results(name: str) -> dict[str, ConstraintResult]:
@@ -129,7 +123,13 @@ def test_violations_are_visible() -> None:
 @pytest.mark.parametrize("name", sorted(n for n, cs in EXPECTED.items() if cs))
 def test_samples_are_snapped(name: str) -> None:
     _, moves = snap_keys(read_scene(SAMPLES / name).scene)
-    if name in NOT_SNAPPED:
-        assert moves, "snap no longer imposes the restricted forms: snap this sample"
-    else:
-        assert moves == [], f"run: inbetween snap samples/{name} --in-place"
+    assert moves == [], f"run: inbetween snap samples/{name} --in-place"
+
+
+def test_failing_overlay_marker_is_drawn_on_top() -> None:
+    """tcb-mismatch at frame 12: the tangent holds, the point does not; same spot, red on top."""
+    scene = read_scene(SAMPLES / "tcb-mismatch.yaml").scene
+    job = plan(scene)
+    marks = overlay_markers(check(scene, "tcb-mismatch.yaml", job).results, job)[12]
+    assert [m.ok for m in marks] == [True, False]
+    assert (marks[0].x, marks[0].y) == (marks[1].x, marks[1].y)
