@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint format schemas check bench fuzz clean
+.PHONY: demo test lint format schemas check bench bench-synfig fuzz clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -38,8 +38,12 @@ check: lint test
 bench: $(STAMP)
 	$(BIN)/python -m bench
 
+# the stress scene as a Synfig .sif, timed in both tools; skips where synfig is absent
+bench-synfig: $(STAMP)
+	$(BIN)/python -m bench.synfig
+
 fuzz: $(STAMP)
-	INBETWEEN_FUZZ_EXAMPLES=2000 $(BIN)/python -m pytest tests/test_fuzz.py
+	INBETWEEN_FUZZ_EXAMPLES=2000 $(BIN)/python -m pytest tests/robustness/test_fuzz.py
 
 clean:
 	rm -rf $(VENV) frames .pytest_cache .hypothesis

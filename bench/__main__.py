@@ -85,8 +85,8 @@ def load() -> str:
     return f"load average {one:.2f} (1 min), {five:.2f} (5 min) on {os.cpu_count()} cores"
 
 
-def render_time(scene: Scene, formats: tuple[str, ...], jobs: int, repeat: int) -> float:
-    """Best wall time of ``pipeline.render`` of every frame into a fresh folder."""
+def renderer(scene: Scene, formats: tuple[str, ...], jobs: int) -> Callable[[], None]:
+    """A call of ``pipeline.render`` of every frame into a fresh folder."""
     rig = compile_scene(scene)
     job = pipeline.plan(scene, formats=formats)
 
@@ -97,7 +97,39 @@ def render_time(scene: Scene, formats: tuple[str, ...], jobs: int, repeat: int) 
         finally:
             shutil.rmtree(folder, ignore_errors=True)
 
-    return best(once, repeat)
+    return once
+
+
+def render_time(scene: Scene, formats: tuple[str, ...], jobs: int, repeat: int) -> float:
+    """Best wall time of ``pipeline.render`` of every frame into a fresh folder."""
+    return best(renderer(scene, formats, jobs), repeat)
+
+
+def side_by_side(a: Callable[[], object], b: Callable[[], object], repeat: int) -> tuple[float, float]:
+    """Best times of ``a`` and of ``b``, run in turns so both see the same load."""
+    ta, tb = [], []
+    for _ in range(repeat):
+        for fn, out in ((a, ta), (b, tb)):
+            start = time.perf_counter()
+            fn()
+            out.append(time.perf_counter() - start)
+    return min(ta), min(tb)
+
+
+def pillow_floor(scene: Scene) -> Callable[[], None]:
+    """Pillow encoding every frame of the scene at ``compress_level=1``, drawn beforehand."""
+    from PIL import Image
+
+    job = pipeline.plan(scene)
+    frames = FrameBuilder(scene, compile_scene(scene)).frames(job.frames, job.times)
+    size = (scene.canvas.width, scene.canvas.height)
+    images = [Image.frombytes(m, size, p) for p, m in (png.raster(f) for f in frames)]
+
+    def once() -> None:
+        for image in images:
+            image.save(io.BytesIO(), format="PNG", compress_level=1)
+
+    return once
 
 
 def split(scene: Scene, repeat: int) -> dict[str, float]:
@@ -176,7 +208,7 @@ def encoders(scene: Scene, count: int, repeat: int) -> tuple[list[tuple[str, flo
     )
     from isal import isal_zlib
 
-    for level in (0, 2, 3):
+    for level in (0, 1, 2, 3):
         measure(
             f"  same rows, ISA-L level {level} (IDAT only)",
             lambda r, lv=level: isal_zlib.compress(r, lv),
@@ -265,28 +297,33 @@ def main(argv: list[str] | None = None) -> int:
         print(
             f"== {case.name}: {case.n} curves × 32 CVs, 5 TCB keys, {n} frames at {case.width}×{case.height}"
         )
+        # ours and the floor in turns, on the same frames, so both see the same load
+        ours, floor_all = side_by_side(renderer(scene, ("png",), 1), pillow_floor(scene), repeat)
+        fps[case.name, "PNG only"] = n / ours
         for label, formats in (("SVG only", ("svg",)), ("PNG only", ("png",)), ("SVG + PNG", ("svg", "png"))):
-            t = render_time(scene, formats, 1, repeat)
-            fps[case.name, label] = n / t
-            print(f"  {label:<10} {n / t:8.1f} frames/s  ({t / n * 1000:6.2f} ms/frame, one process)")
+            if (case.name, label) not in fps:
+                fps[case.name, label] = n / render_time(scene, formats, 1, repeat)
+            rate = fps[case.name, label]
+            print(f"  {label:<10} {rate:8.1f} frames/s  ({1000 / rate:6.2f} ms/frame, one process)")
         parts = split(scene, repeat)
         print("  split of a frame's time (each function timed alone on the same frames):")
         for name, seconds in parts.items():
             print(f"    {name:<34} {seconds * 1000:7.2f} ms")
-        png_frame = 1 / fps[case.name, "PNG only"]
+        png_frame, floor = ours / n, floor_all / n
         stages = ("frames (FrameBuilder.frames)", "draw (png.raster)", "encode (png.encode)")
         rest = png_frame - sum(parts[k] for k in (*stages, "write (write_atomic + SHA-256)"))
         print(f"    {'rest of a PNG render (manifest, ...)':<34} {rest * 1000:7.2f} ms")
-        table, floor = encoders(scene, 8 if quick else 16, repeat)
-        print(f"  PNG encoders on the same {8 if quick else 16} drawn frames:")
+        count = 8 if quick else 16
+        table, _ = encoders(scene, count, repeat)
+        print(f"  PNG encoders on the same {count} drawn frames:")
         print(f"    {'encoder':<48} {'ms/frame':>9} {'MB/frame':>9}")
         for name, ms, mb in table:
             print(f"    {name:<48} {ms:9.2f} {mb:9.3f}")
         ratio = png_frame / floor
         fps[case.name, "floor ratio"] = ratio
         print(
-            f"  our whole PNG frame {png_frame * 1000:.1f} ms vs the floor (Pillow compress_level=1 alone) "
-            f"{floor * 1000:.1f} ms: ratio {ratio:.2f}"
+            f"  our whole PNG frame {png_frame * 1000:.1f} ms vs the floor (Pillow compress_level=1 alone, "
+            f"measured in turns with it) {floor * 1000:.1f} ms: ratio {ratio:.2f}"
         )
         share = parts["detect (pipeline.check)"] / png_frame
         fps[case.name, "detect share"] = share
@@ -295,17 +332,17 @@ def main(argv: list[str] | None = None) -> int:
         )
 
     film_scene = film.scene()
-    one = render_time(film_scene, ("png",), 1, repeat)
-    two = render_time(film_scene, ("png",), 2, repeat)
+    one, two = side_by_side(renderer(film_scene, ("png",), 1), renderer(film_scene, ("png",), 2), repeat)
     fps["film", "PNG 1"], fps["film", "PNG 2"] = film.frames / one, film.frames / two
+    png_one = min(fps["film", "PNG 1"], fps["film", "PNG only"])  # the lower of the two measurements
     print(
-        f"== workers, film case PNG: --jobs 1 {film.frames / one:.1f} frames/s, --jobs 2 {film.frames / two:.1f}"
+        f"== workers, film case PNG, in turns: --jobs 1 {film.frames / one:.1f} frames/s, --jobs 2 {film.frames / two:.1f}"
     )
     print(f"  speed-up of 2 workers over 1: {one / two:.2f}×\n")
 
     work = tempfile.mkdtemp(prefix="inbetween-bench-")
     try:
-        counts = (24, 240) if quick else (240, 2400)
+        counts = (240, 960) if quick else (240, 2400)
         print(
             f"== peak RSS of a fresh `inbetween` process, {counts[0]} vs {counts[1]} frames (scene load included)"
         )
@@ -330,8 +367,8 @@ def main(argv: list[str] | None = None) -> int:
     checks = [
         (
             f"PNG 1920×1080, one process ≥ {PNG_FPS_1:g} frames/s",
-            fps["film", "PNG 1"],
-            fps["film", "PNG 1"] >= PNG_FPS_1,
+            png_one,
+            png_one >= PNG_FPS_1,
         ),
         (
             f"PNG 1920×1080, two processes ≥ {PNG_FPS_2:g} frames/s",
@@ -354,14 +391,19 @@ def main(argv: list[str] | None = None) -> int:
             fps["film", "detect share"] <= DETECT_SHARE,
         ),
         (
-            f"peak RSS, {counts[1]} frames within {RSS_GROWTH * 100:g} % of {counts[0]}",
-            max(growth) * 100,
-            max(growth) <= RSS_GROWTH,
+            f"peak RSS, {counts[1]} frames within {RSS_GROWTH * 100:g} % of {counts[0]} (film, SVG)",
+            growth[0] * 100,
+            growth[0] <= RSS_GROWTH,
+        ),
+        (
+            f"peak RSS, {counts[1]} frames within {RSS_GROWTH * 100:g} % of {counts[0]} (small, PNG)",
+            growth[1] * 100,
+            growth[1] <= RSS_GROWTH,
         ),
         (f"`inbetween --help` < {HELP_SECONDS:g} s", help_time, help_time < HELP_SECONDS),
     ]
     for name, value, ok in checks:
-        print(f"  {verdict(ok)}  {name:<52} measured {value:.3g}")
+        print(f"  {verdict(ok)}  {name:<60} measured {value:.3g}")
     print(f"\n{load()}; the run took {time.perf_counter() - began:.0f} s")
     return 0
 

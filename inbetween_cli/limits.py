@@ -52,7 +52,7 @@ class Limits:
                 raise ValueError(f"{item!r}: expected NAME=N with NAME one of {', '.join(names)}")
             try:
                 number = int(float(value))
-            except ValueError:
+            except (ValueError, OverflowError):
                 raise ValueError(f"{item!r}: {value!r} is not a whole number") from None
             if number <= 0:
                 raise ValueError(f"{item!r}: a limit must be positive")

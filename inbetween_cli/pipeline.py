@@ -22,6 +22,7 @@ from numpy.typing import NDArray
 from . import __version__
 from .constraints.check import Checker, ConstraintResult
 from .constraints.parts import expand
+from .errors import RenderError
 from .outdir import OutputDir, sha256
 from .output import write_atomic
 from .render.build import FrameBuilder
@@ -158,7 +159,7 @@ def _init_worker(state: tuple[FrameBuilder, RenderPlan, dict[int, tuple[Marker, 
 
 
 def _trimmer() -> Callable[[int], int] | None:
-    """glibc's ``malloc_trim``, or ``None`` where the C library has none."""
+    """The C library's ``malloc_trim`` (glibc), or ``None`` where it has none."""
     import ctypes
 
     try:
@@ -168,6 +169,8 @@ def _trimmer() -> Callable[[int], int] | None:
 
 
 _TRIM: list[Callable[[int], int] | None] = []
+#: Frames between two :func:`release_memory` calls.
+TRIM_EVERY = 16
 
 
 def release_memory() -> None:
@@ -176,8 +179,8 @@ def release_memory() -> None:
     Each frame allocates and frees buffers of a few sizes (the drawing, its bytes,
     the encoder's rows and output) in C, outside Python's allocator. glibc keeps
     the freed memory, and with these sizes interleaved its heap fragments: measured
-    on 2,400 PNG frames at 640×360, the process grew by a fifth; trimming after each
-    block keeps it flat, for about half a millisecond a block.
+    on 2,400 PNG frames at 640×360, the process grew by a fifth; trimming every
+    :data:`TRIM_EVERY` frames halves that, for about half a millisecond a call.
     """
     if not _TRIM:
         _TRIM.append(_trimmer())
@@ -194,15 +197,21 @@ def _render_block(
     block: NDArray[np.int64],
 ) -> list[tuple[str, str]]:
     """Build, encode and write the frames at ``block`` (indices into the job); ``(name, sha256)``."""
-    done = []
-    for frame in builder.frames(job.frames[block], job.times[block]):
-        if markers:
-            frame = dataclasses.replace(frame, markers=markers.get(frame.number, ()))
-        for fmt in job.formats:
-            name = frame_name(frame.number, fmt)
-            data = encode(frame, fmt)
-            write_atomic(os.path.join(out_dir, name), data)
-            done.append((name, sha256(data)))
+    done: list[tuple[str, str]] = []
+    try:
+        for i, frame in enumerate(builder.frames(job.frames[block], job.times[block])):
+            if markers:
+                frame = dataclasses.replace(frame, markers=markers.get(frame.number, ()))
+            for fmt in job.formats:
+                name = frame_name(frame.number, fmt)
+                data = encode(frame, fmt)
+                write_atomic(os.path.join(out_dir, name), data)
+                done.append((name, sha256(data)))
+            if i % TRIM_EVERY == TRIM_EVERY - 1:
+                release_memory()
+    except RenderError as err:  # disk full, no permission: the files done so far are recorded
+        err.done = done  # type: ignore[attr-defined]
+        raise
     release_memory()
     return done
 
@@ -299,17 +308,22 @@ def render(
         size = BLOCK if jobs <= 1 else WORKER_BLOCK
         blocks = [index[s : s + size] for s in range(0, index.shape[0], size)]
         saved = time.monotonic()
-        for block, done in zip(
-            blocks, _blocks_in_order((builder, job, markers, out_dir), blocks, jobs), strict=False
-        ):
-            for name, digest in done:
+        try:
+            for block, done in zip(
+                blocks, _blocks_in_order((builder, job, markers, out_dir), blocks, jobs), strict=False
+            ):
+                for name, digest in done:
+                    out.record(name, digest, inputs(name))
+                    written.append(name)
+                if progress:
+                    progress(int(block.shape[0]))
+                if time.monotonic() - saved > FLUSH_EVERY:
+                    out.flush()
+                    saved = time.monotonic()
+        except RenderError as err:
+            for name, digest in getattr(err, "done", []):  # the files finished before it failed
                 out.record(name, digest, inputs(name))
-                written.append(name)
-            if progress:
-                progress(int(block.shape[0]))
-            if time.monotonic() - saved > FLUSH_EVERY:
-                out.flush()
-                saved = time.monotonic()
+            raise
         for name, data in report_files:
             out.write(name, data, inputs(name))
             written.append(name)

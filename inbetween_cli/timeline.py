@@ -154,6 +154,8 @@ def frame_numbers(timing: Timing, first: int | None = None, last: int | None = N
     lo, hi = timing.frames
     lo = lo if first is None else max(lo, first)
     hi = hi if last is None else min(hi, last)
+    if hi < lo:  # e.g. --frames beyond the scene's range, however far
+        return np.zeros(0, dtype=np.int64)
     return np.arange(lo, hi + 1, dtype=np.int64)
 
 

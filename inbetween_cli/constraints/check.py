@@ -55,6 +55,9 @@ DETECT_BLOCK = 256
 #: (probe times × keys), and the probe holds every drawing time of the scene, so an
 #: unbounded cache would grow with frames × tracks.
 WEIGHTS_CACHE = 32
+#: Area references smaller than this fraction of the curve's squared extent (and
+#: than this many square scene units) count as zero (see :meth:`Checker.params`).
+AREA_FLOOR = 1e-9
 #: Points sampled per segment to measure inclusion.
 INCLUSION_SAMPLES = 16
 
@@ -280,7 +283,7 @@ class Checker:
             rig = self.rig.curves[part.curve]  # type: ignore[index]
             area = np.abs(shapes.signed_area(rig.basis, self.cvs_at(part.curve, idx)))  # type: ignore[index]
             target = float(params["value"])  # type: ignore[arg-type]
-            return np.abs(area - target) / max(target, 1e-300)
+            return np.abs(area - target) / max(target, float(params["floor"]))  # type: ignore[arg-type]
         if kind in ("inside", "outside"):
             return self._inclusion(part, idx)
         raise ValueError(kind)  # pragma: no cover
@@ -505,6 +508,12 @@ class Checker:
             out["value"] = value
             out["offset"] = gap if part.value is None or length == 0 else gap * (value / length)
         elif part.kind == "area":
+            # a reference area below a billionth of the curve's squared extent (a curve
+            # collapsed to a point, a figure-eight whose lobes cancel) counts as zero:
+            # the residual is then relative to that floor, not to rounding noise
+            keys = self.rig.curves[part.curve].keys[..., :2]  # type: ignore[index]
+            extent = float(np.ptp(keys.reshape(-1, 2), axis=0).max()) if keys.size else 0.0
+            out["floor"] = AREA_FLOOR * max(extent * extent, 1.0)
             if part.value is not None:
                 out["value"] = float(part.value)
             else:
@@ -514,33 +523,51 @@ class Checker:
         return out
 
     def _zero_tangent(self, part: Part, idx: Array, params: dict[str, object]) -> str:
-        """Why a tangent or angle part fails at a key when a tangent there is zero, else ``""``.
+        """Why a tangent or angle part fails at a key when a tangent is zero, else ``""``.
 
-        A zero tangent (below the relative floor: a billionth of the largest at the
-        keys; coincident CVs make one) has no direction: an angle with it counts as π,
-        and ``a' = σ b'`` holds only if the other side is zero too.
+        A zero tangent (no longer than the relative floor, a billionth of the longest
+        at the keys; coincident CVs make one) has no direction: an angle with it counts
+        as π, and ``a' = σ b'`` holds only if the other side is zero too. A scale σ
+        inferred at a first key where a tangent is zero is 0 (or 1), which the later
+        keys then fail.
         """
         if part.kind not in ("angle", "derivative"):
             return ""
         order = 1 if part.kind == "angle" else part.order
         what = "tangent" if order == 1 else f"derivative of order {order}"
-        zero = [
-            w.text
-            for w in (part.a, part.b)
-            if w is not None and float(np.linalg.norm(self.side(w, order, idx)[0])) <= float(params["floor"])  # type: ignore[arg-type]
-        ]
-        if not zero:
-            return ""
-        if len(zero) > 1:
-            what, where, verb = (
-                what.replace("tangent", "tangents").replace("derivative", "derivatives"),
-                " and ".join(zero),
-                "are",
+        # where CVs coincide exactly, rounding leaves about 1e-14 of the coordinates
+        size = max(float(np.abs(self.rig.curves[n].keys).max()) for n in part.curves)
+        floor = max(float(params["floor"]), 1e-9 * max(size, 1.0))  # type: ignore[arg-type]
+
+        def zeros(at: Array) -> str:
+            found = [
+                w.text
+                for w in (part.a, part.b)
+                if w is not None and float(np.linalg.norm(self.side(w, order, at)[0])) <= floor  # type: ignore[arg-type]
+            ]
+            if not found:
+                return ""
+            if len(found) > 1:
+                return f"the {what}s of {' and '.join(found)} are zero at {_t(float(self.times[at][0]))}"
+            return f"the {what} of {found[0]} is zero at {_t(float(self.times[at][0]))}"
+
+        here = zeros(idx)
+        if here:
+            why = (
+                "no angle is defined there (it counts as π)"
+                if part.kind == "angle"
+                else "it has no direction"
             )
-        else:
-            where, verb = zero[0], "is"
-        why = "no angle is defined (it counts as π)" if part.kind == "angle" else "it has no direction"
-        return f"; the {what} of {where} {verb} zero at {_t(float(self.times[idx][0]))} (coincident CVs?), so {why}"
+            return f"; {here} (coincident CVs?), so {why}"
+        first = self.first_key(part)
+        inferred = part.scale is None or part.kind == "angle"
+        there = zeros(first) if inferred else ""
+        if there:
+            return (
+                f"; σ = {_fmt(float(params['sigma']))} was inferred at the first key, where {there} (coincident CVs?);"
+                " give scale: or move those CVs apart"
+            )
+        return ""
 
     def judge(self, part: Part) -> tuple[dict[str, object], dict[str, Criterion], float, float]:
         """Inferred parameters, the four criteria, and the worst key (time, residual)."""

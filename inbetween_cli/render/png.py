@@ -89,6 +89,8 @@ def raster(frame: Frame) -> tuple[bytes, str]:
     canvas = aggdraw.Draw(mode, (frame.width, frame.height), tuple(background[: len(mode)]))
     canvas.setantialias(True)
     safe = clip.safe_box(frame.width, frame.height)
+    # one test for the whole frame (an ordinary one), then per path only if it fails
+    inside = not frame.paths or clip.within(np.concatenate([p.points for p in frame.paths]), safe)
     for path in frame.paths:
         style = path.style
         brush = aggdraw.Brush(style.fill[:3], style.fill[3]) if style.fill else None
@@ -96,7 +98,7 @@ def raster(frame: Frame) -> tuple[bytes, str]:
         if brush is None and pen is None:
             continue
         args = [a for a in (pen, brush) if a is not None]
-        if clip.within(path.points, safe):
+        if inside or clip.within(path.points, safe):
             canvas.path(_path(path), *args)
         else:  # reaches far outside the canvas: clipped first (see render.clip)
             _draw_clipped(canvas, path, pen, brush, frame.width, frame.height)

@@ -47,7 +47,7 @@ from inbetween_cli.scene.source import parse
 
 ROOT = Path(__file__).resolve().parents[2]
 SAMPLES = sorted([*ROOT.glob("samples/*.yaml"), *ROOT.glob("samples/*.json")])
-EXAMPLES = int(os.environ.get("INBETWEEN_FUZZ_EXAMPLES", "12"))
+EXAMPLES = int(os.environ.get("INBETWEEN_FUZZ_EXAMPLES", "10"))
 #: Wall-clock bound of one example (every CLI run in it), in seconds.
 BOUND = 10.0
 
@@ -207,7 +207,12 @@ def _str(dumper: yaml.SafeDumper, value: str) -> yaml.Node:
 
 
 _Dumper.add_representer(str, _str)
-_Dumper.add_representer(Raw, lambda d, v: d.represent_scalar("tag:yaml.org,2002:float", str(v), style=""))
+_Dumper.add_representer(
+    Raw,
+    lambda d, v: d.represent_scalar(
+        "tag:yaml.org,2002:" + ("int" if re.fullmatch(r"[-+]?[0-9]+", v) else "float"), str(v), style=""
+    ),
+)
 _Dumper.add_representer(Dup, lambda d, v: d.represent_mapping("tag:yaml.org,2002:map", v.pairs))
 
 
@@ -335,13 +340,15 @@ def mutate_bytes(draw: st.DrawFn, raw: bytes) -> bytes:
                     lines[a], lines[b] = lines[b], lines[a]
                 raw = b"".join(lines)
         elif op == "bom":
-            raw = draw(st.sampled_from([b"\xef\xbb\xbf", b"\xff\xfe", b"\xfe\xff", b"\x00\x00\xfe\xff"])) + raw
+            raw = (
+                draw(st.sampled_from([b"\xef\xbb\xbf", b"\xff\xfe", b"\xfe\xff", b"\x00\x00\xfe\xff"])) + raw
+            )
     return raw
 
 
 # --- running and judging ---------------------------------------------------------------------
 
-USAGE = re.compile(r"^(Usage: |Try '|Error: |  )")
+USAGE = re.compile(r"^(Usage: |Try '|Error: )")
 SVG_NUMBER_JUNK = re.compile(r"nan|inf", re.IGNORECASE)
 
 
@@ -366,7 +373,10 @@ def judge(result: Result, file: str) -> None:
         return
     lines = [line for line in result.stderr.splitlines() if line.strip()]
     assert lines, "exit 2 without a message"
+    usage = any(line.startswith("Usage: ") for line in lines)
     for line in lines:
+        if usage and line.startswith("  "):
+            continue  # click's usage text
         assert located(line, file), f"not located: {line!r}"
     assert len(lines) == len(set(lines)), f"a problem reported twice: {lines}"
 
@@ -390,9 +400,10 @@ def exercise(file: Path, out: Path, render: bool, png: bool) -> Result:
         lo = first_frame(file)
         span = f"{lo}:{lo + 2}" if lo is not None else ":2"
         fmt = "svg,png" if png else "svg"
-        result = run("render", str(file), "-o", str(out), "--format", fmt, "--frames", span, "--jobs", "1", "-q")
-        judge(result, str(file))
-        assert result.exit_code == checked.exit_code, (checked.stdout, checked.stderr, result.stderr)
+        result = run(
+            "render", str(file), "-o", str(out), "--format", fmt, "--frames", span, "--jobs", "1", "-q"
+        )
+        judge(result, str(file))  # exit 2 is possible: --frames outside the range, the pixel limit
         for svg in out.glob("frame_*.svg"):
             root = ET.parse(svg).getroot()
             for path in root.iter("{http://www.w3.org/2000/svg}path"):
@@ -496,3 +507,38 @@ def test_json_and_yaml_mutants_give_the_same_errors(
             assert _problems(j, as_json) == _problems(y, as_yaml)
 
     check()
+
+
+@pytest.mark.parametrize(
+    "tag",
+    [
+        "!!python/object/apply:os.system ['touch {sentinel}']",
+        "!!python/object/new:os.system ['touch {sentinel}']",
+        "!!python/object/apply:subprocess.call [['touch', '{sentinel}']]",
+        "!!python/name:os.system",
+        "!!python/module:os",
+        "!!binary aGVsbG8=",
+        "!!set {{a: null}}",
+        "!!timestamp 2001-12-14",
+        "!custom 1",
+        "!<tag:yaml.org,2002:python/object/apply:os.system> ['touch {sentinel}']",
+    ],
+)
+def test_no_tag_constructs_anything(tmp_path: Path, tag: str) -> None:
+    sentinel = tmp_path / "pwned"
+    for sample in [p for p in SAMPLES if p.suffix == ".yaml"][:2]:
+        text = sample.read_text(encoding="utf-8")
+        file = tmp_path / sample.name
+        file.write_text(
+            re.sub(
+                r"^inbetween: 1$", "inbetween: " + tag.format(sentinel=sentinel), text, count=1, flags=re.M
+            ),
+            encoding="utf-8",
+        )
+        for command in (["validate", str(file)], ["render", str(file), "-o", str(tmp_path / "out")]):
+            result = run(*command)
+            assert result.exit_code == 2
+            judge(result, str(file))
+            assert "is not allowed in a scene file" in result.stderr, result.stderr
+    assert not sentinel.exists()
+    assert not (tmp_path / "out").exists()

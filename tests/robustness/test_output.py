@@ -2,8 +2,8 @@
 
 * A render killed with SIGKILL partway (a real subprocess) leaves only complete, valid
   frames: every ``frame_*.svg`` parses as XML, every ``frame_*.png`` decodes. The only
-  other leftovers allowed are the stale lock and at most one temporary
-  ``.inbetween-*.tmp`` per worker (a write cut short before its rename); those are
+  other leftovers allowed are the manifest, the stale lock and at most one temporary
+  ``.inbetween-*.tmp`` per process (a write cut short before its rename); those are
   never named like a frame, and the next render ignores them. ``--resume`` takes the
   stale lock over, re-renders only what is missing, and the folder then equals a
   fresh render byte for byte.
@@ -24,6 +24,7 @@ from __future__ import annotations
 import errno
 import json
 import os
+import re
 import signal
 import socket
 import subprocess
@@ -73,8 +74,11 @@ def snapshot(folder: Path) -> dict[str, bytes]:
     return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
 
 
+FRAME = re.compile(r"frame_-?\d{4,}\.(svg|png)")
+
+
 def frame_files(folder: Path) -> list[Path]:
-    return sorted(p for p in folder.iterdir() if p.name.startswith("frame_"))
+    return sorted(p for p in folder.iterdir() if FRAME.fullmatch(p.name))
 
 
 def assert_valid_frame(path: Path) -> None:
@@ -140,7 +144,8 @@ def test_sigkill_leaves_complete_frames_and_resume_completes_them(
     try:
         _wait_for_frames(proc, out, 12)
         # a second render into the same folder while the first runs: refused by the lock
-        second = render(stress, out)
+        # (one frame, no samples: it reaches the lock quickly)
+        second = render(stress, out, "--frames", "0:0", "--samples", "0", "--format", "svg")
         assert second.exit_code == 2
         assert "another render is writing here" in second.stderr, second.stderr
         assert f"pid {proc.pid} " in second.stderr
@@ -162,7 +167,8 @@ def test_sigkill_leaves_complete_frames_and_resume_completes_them(
     # temporaries of writes cut short (never named like a frame)
     for name in others:
         assert name in (MANIFEST, LOCK) or (name.startswith(".inbetween-") and name.endswith(".tmp")), name
-    assert len([n for n in others if n.endswith(".tmp")]) <= jobs
+    processes = jobs + 1 if jobs > 1 else 1  # the workers, and the parent saving the manifest
+    assert len([n for n in others if n.endswith(".tmp")]) <= processes
     assert LOCK in left, "the killed render's lock should still be there (stale)"
     manifest = json.loads((out / MANIFEST).read_text(encoding="utf-8"))
     assert set(manifest["files"]) <= expected | {"report.json", "report.md"}
@@ -210,7 +216,9 @@ def test_live_lock_refuses_a_second_render(tiny: Path, tmp_path: Path) -> None:
     (out / "notes.txt").write_text("mine\n", encoding="utf-8")
     sleeper = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
     try:
-        (out / LOCK).write_text(json.dumps({"pid": sleeper.pid, "host": socket.gethostname()}), encoding="utf-8")
+        (out / LOCK).write_text(
+            json.dumps({"pid": sleeper.pid, "host": socket.gethostname()}), encoding="utf-8"
+        )
         before = snapshot(out)
         result = render(tiny, out)
         assert result.exit_code == 2
@@ -319,7 +327,7 @@ def test_resume_renders_only_what_is_missing_or_changed(tiny: Path, tmp_path: Pa
     stamps = {p.name: p.stat().st_mtime_ns for p in frame_files(out)}
     result = invoke("render", tiny, "-o", out, "--jobs", "1", "--resume")
     assert result.exit_code == 0
-    assert "wrote 3 files for 10 frames" in result.stderr  # frame 4's two files + the reports
+    assert "wrote 4 files for 10 frames" in result.stderr  # frame 4's two files + the reports
     assert "18 up to date" in result.stderr
     for p in frame_files(out):
         if p.name.startswith("frame_0004"):
@@ -443,13 +451,18 @@ def test_disk_full_and_no_permission(
     assert not (out / LOCK).exists()
     assert (out / "notes.txt").read_bytes() == b"my notes\n"
     manifest = json.loads((out / MANIFEST).read_text(encoding="utf-8"))["files"]
-    assert all(manifest[p.name]["sha256"] is not None for p in kept)  # recorded as finished
+    # recorded as finished; a folder where no file can be made keeps the manifest saved
+    # before the first frame, which lists them as pending (they are re-rendered)
+    recorded = at != "mkstemp"
+    assert all((manifest[p.name]["sha256"] is not None) == recorded for p in kept)
     before = {p.name: p.read_bytes() for p in kept}
 
     monkeypatch.undo()  # space freed, permission given
     resumed = invoke("render", tiny, "-o", out, "--jobs", "1", "--resume")
     assert resumed.exit_code == 0, resumed.stderr
-    assert "5 up to date" in resumed.stderr
+    # frames 0 and 1 are complete; frame 2 lacks its PNG, so it is drawn again (same bytes)
+    assert ("wrote 18 files for 10 frames" in resumed.stderr) == recorded
+    assert ("4 up to date" in resumed.stderr) == recorded
     assert len(frame_files(out)) == 20
     for name, data in before.items():
         assert (out / name).read_bytes() == data
