@@ -60,6 +60,7 @@ REASONS: dict[tuple[str, str], tuple[str, str]] = {
     ("angle-distance-free.yaml", "bob-angle"): ("linear", "restricted form a' = σ·Rot(φ)·b'"),
 }
 
+
 @cache
 def results(name: str) -> dict[str, ConstraintResult]:
     """The checker's results of one sample, by constraint name."""

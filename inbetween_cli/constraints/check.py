@@ -367,6 +367,30 @@ class Checker:
         names = part.curves
         if len(names) == 1:
             return Criterion(True, f"one curve ({names[0]}): its CVs share one trajectory")
+        # A curve with one key does not move. With x_S constant and the moving side's
+        # weights summing to one, A_R x_R(t) = Σ α_λ A_R x_R,λ = Σ α_λ (b - A_S x_S) =
+        # b - A_S x_S: conformal with any such track (extension A).
+        static = [n for n in names if len(self.rig.curves[n].track.times) == 1]
+        moving = [n for n in names if n not in static]
+        sums_note = ""
+        if static:
+            if not moving:
+                return Criterion(True, f"{' and '.join(names)} each have one key: none of them moves")
+            for n in moving:
+                dev = float(np.max(np.abs(self.measured_weights(self.rig.curves[n].track).sum(axis=1) - 1.0)))
+                if dev > CONFORMITY_EPS:
+                    return Criterion(
+                        False,
+                        f"{static[0]} has one key (it does not move), but the weights of {n} do not sum "
+                        f"to one (off by {_fmt(dev)}), so {n} does not stay on it",
+                    )
+            held = ", ".join(static)
+            sums_note = f"{held} {'has' if len(static) == 1 else 'have'} one key and {', '.join(moving)}'s weights sum to one"
+            if len(moving) == 1:
+                return Criterion(
+                    True, f"{sums_note}: a curve that does not move is conformal with it (extension A)"
+                )
+            names = tuple(moving)
         tracks = [self.rig.curves[n].track for n in names]
         union = sorted({t for tr in tracks for t in tr.times})
         expanded = []
@@ -378,8 +402,10 @@ class Checker:
         diff = max(float(np.max(np.abs(e - expanded[0]))) for e in expanded[1:])
         sup = self._support_text(part)
         if diff <= CONFORMITY_EPS:
+            also = f"; {sums_note}" if sums_note else ""
             return Criterion(
-                True, f"{' and '.join(names)} interpolate their CVs with the same weights (support: {sup})"
+                True,
+                f"{' and '.join(names)} interpolate their CVs with the same weights (support: {sup}){also}",
             )
         reasons = []
         for other in names[1:]:
