@@ -68,9 +68,11 @@ def main() -> None:
     """Inbetween spline keyframes: validate a scene, check its constraints, render frames.
 
     \b
-    inbetween SCENE -o DIR        render every frame to SVG and PNG
-    inbetween validate SCENE...   check scene files without rendering
-    inbetween schema              print the scene file's JSON Schema
+    inbetween SCENE -o DIR          render every frame to SVG and PNG, with a report
+    inbetween validate SCENE...     check files and constraints, write nothing
+    inbetween snap SCENE -o FIXED   move keys onto their linear constraints
+    inbetween report merge DIR...   combine the reports of shards
+    inbetween schema                print the scene file's JSON Schema
     """
 
 
