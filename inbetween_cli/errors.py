@@ -36,9 +36,5 @@ class SceneError(InbetweenError):
         super().__init__("\n".join(str(p) for p in self.problems))
 
 
-class ConstraintError(InbetweenError):
-    """A constraint cannot be compiled or evaluated."""
-
-
 class RenderError(InbetweenError):
     """Output cannot be written (permissions, disk full, foreign files in the way)."""

@@ -18,6 +18,7 @@ comments, order and style are kept.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from math import copysign, radians
 from typing import Any
@@ -30,7 +31,7 @@ from .geom import shapes
 from .geom.linmap import min_norm_correction
 from .scene.model import Scene
 from .scene.source import Source
-from .timeline import compile_scene, drawing_times, frame_numbers
+from .timeline import Rig, compile_scene, drawing_times, frame_numbers
 
 SNAPPABLE = ("point", "derivative", "angle", "distance")
 
@@ -91,6 +92,9 @@ def snap_keys(scene: Scene) -> tuple[dict[str, np.ndarray], list[Move]]:
         if p.kind in ("angle", "distance"):
             params[id(p)]["restricted"] = _near_restricted(checker, p, params[id(p)])
     keys = {name: c.keys.copy() for name, c in rig.curves.items()}
+    # the rig of the keys being snapped: its curves hold the arrays updated below, so a
+    # curve snapped earlier is seen by the curves that depend on it
+    current = Rig({name: dataclasses.replace(c, keys=keys[name]) for name, c in rig.curves.items()})
     moves: list[Move] = []
     for name in _order(scene, parts):
         mine = [p for p in parts if p.a.curve == name]  # type: ignore[union-attr]
@@ -98,7 +102,6 @@ def snap_keys(scene: Scene) -> tuple[dict[str, np.ndarray], list[Move]]:
             continue
         curve = rig.curves[name]
         for k, t in enumerate(curve.track.times):
-            current = compile_scene_with(scene, keys)
             rows, targets = [], []
             for p in mine:
                 row, target = _target(p, params[id(p)], current, t)
@@ -108,18 +111,10 @@ def snap_keys(scene: Scene) -> tuple[dict[str, np.ndarray], list[Move]]:
             delta = min_norm_correction(np.array(rows), x, np.array(targets))
             delta[np.abs(delta) < 1e-12 * max(1.0, float(np.abs(x).max()))] = 0.0
             if np.any(delta):
-                keys[name][k] = x + delta
+                keys[name][k] = x + delta  # in place: ``current`` sees it
                 norms = np.linalg.norm(delta, axis=1)
                 moves.append(Move(name, t, int(np.count_nonzero(norms)), float(norms.max()), len(mine)))
     return keys, moves
-
-
-def compile_scene_with(scene: Scene, keys: dict[str, np.ndarray]):  # type: ignore[no-untyped-def]
-    """The scene's rig with the given keys."""
-    rig = compile_scene(scene)
-    for name, c in rig.curves.items():
-        object.__setattr__(c, "keys", keys[name])
-    return rig
 
 
 def _target(part: Part, params: dict[str, Any], rig: Any, t: float) -> tuple[np.ndarray, np.ndarray]:

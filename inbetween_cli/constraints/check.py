@@ -711,11 +711,6 @@ class Checker:
             )
         return out
 
-    def check_part(self, part: Part) -> PartResult:
-        """All four criteria, detection and the verdict of one part."""
-        spec = ConstraintSpec(0, part.label, part.kind, (part,))
-        return self.check_many([spec])[0].parts[0]
-
     def check(self, spec: ConstraintSpec) -> ConstraintResult:
         """Check every part of a constraint."""
         return self.check_many([spec])[0]

@@ -123,11 +123,6 @@ class CurveBasis:
         return self.matrix(seg, local, order)
 
     @cached_property
-    def piece_degree(self) -> int:
-        """Degree of the Bézier pieces the curve is made of."""
-        return self.degree
-
-    @cached_property
     def bezier_pieces(self) -> Array:
         """Exact conversion of every segment to a Bézier of the same degree.
 
