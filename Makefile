@@ -1,49 +1,73 @@
-# make demo: set up .venv and render the sample; make test: set up and run the suite.
+# make demo: set up .venv with what rendering needs and render the sample.
+# make test: also install the test tools and run the suite.
+# make check: lint, schemas and the suite (CI runs `make check test`: the suite runs once).
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
-STAMP := $(VENV)/.installed
+RUN_STAMP := $(VENV)/.installed-run
+DEV_STAMP := $(VENV)/.installed-dev
+# extra arguments for `make bench`, e.g. make bench ARGS=--quick
+ARGS ?=
 
-.PHONY: demo test lint format schemas check bench bench-synfig fuzz clean
+.PHONY: demo test lint format types schemas schemas-check check bench bench-quick bench-synfig fuzz clean
 
-$(STAMP): pyproject.toml
+# the tool and what rendering needs: `pip install -e .`
+$(RUN_STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[dev]'
-	touch $(STAMP)
+	$(BIN)/python -m pip install --quiet -e .
+	touch $(RUN_STAMP)
 
-demo: $(STAMP)
+# the test, lint and type-checking tools on top: `pip install -e '.[dev]'`
+$(DEV_STAMP): $(RUN_STAMP) pyproject.toml
+	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	touch $(DEV_STAMP)
+
+demo: $(RUN_STAMP)
 	$(BIN)/inbetween samples/mickey.yaml -o frames; status=$$?; \
 	  [ $$status -le 1 ] || exit $$status
 	@echo "frames written to $(CURDIR)/frames (frame_NNNN.svg, frame_NNNN.png, report.md, report.json)"
+	@echo "run the tool yourself as $(BIN)/inbetween (or after: . $(BIN)/activate)"
 
-test: $(STAMP)
+test: $(DEV_STAMP)
 	$(BIN)/python -m pytest
 
-lint: $(STAMP)
+lint: $(DEV_STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 
-format: $(STAMP)
+format: $(DEV_STAMP)
 	$(BIN)/ruff format .
 	$(BIN)/ruff check --fix .
 
-schemas: $(STAMP)
+types: $(DEV_STAMP)
+	$(BIN)/mypy inbetween_cli
+
+schemas: $(RUN_STAMP)
 	$(BIN)/inbetween schema > schemas/scene.schema.json
 	$(BIN)/inbetween schema --report > schemas/report.schema.json
 
-check: lint test
+# fails when a checked-in schema is not what the code makes: run `make schemas`
+schemas-check: $(RUN_STAMP)
 	$(BIN)/inbetween schema | diff -u schemas/scene.schema.json -
+	$(BIN)/inbetween schema --report | diff -u schemas/report.schema.json -
 
-bench: $(STAMP)
-	$(BIN)/python -m bench
+# the cheap checks first, the suite last (it also fails on stale samples and schemas)
+# TODO: add `types` once mypy is clean
+check: lint schemas-check test
+
+bench: $(RUN_STAMP)
+	$(BIN)/python -m bench $(ARGS)
+
+bench-quick: $(RUN_STAMP)
+	$(BIN)/python -m bench --quick
 
 # the stress scene as a Synfig .sif, timed in both tools; skips where synfig is absent
-bench-synfig: $(STAMP)
+bench-synfig: $(RUN_STAMP)
 	$(BIN)/python -m bench.synfig
 
-fuzz: $(STAMP)
+fuzz: $(DEV_STAMP)
 	INBETWEEN_FUZZ_EXAMPLES=2000 $(BIN)/python -m pytest tests/robustness/test_fuzz.py
 
 clean:
-	rm -rf $(VENV) frames .pytest_cache .hypothesis
+	rm -rf $(VENV) frames .pytest_cache .hypothesis .mypy_cache

@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import json
 import re
-import subprocess
-import sys
 from pathlib import Path
 from typing import Any
 
+import jsonschema
 import numpy as np
 import pytest
 import yaml
@@ -57,38 +56,11 @@ def run(*args: str) -> Any:
     return CliRunner().invoke(main, list(args))
 
 
-def schema_errors(instance: Any) -> list[str] | None:
-    """Problems of ``instance`` against schemas/report.schema.json, or None without jsonschema.
-
-    jsonschema may live only in the base interpreter of the venv: then it runs there.
-    """
-    script = (
-        "import json, sys, jsonschema\n"
-        "schema, instance = json.load(open(sys.argv[1])), json.load(sys.stdin)\n"
-        "jsonschema.Draft202012Validator.check_schema(schema)\n"
-        "v = jsonschema.Draft202012Validator(schema)\n"
-        "print(json.dumps([e.message for e in v.iter_errors(instance)]))\n"
-    )
-    try:
-        import jsonschema  # noqa: F401
-    except ImportError:
-        base = getattr(sys, "_base_executable", None)
-        if not base:
-            return None
-        probe = subprocess.run([base, "-c", "import jsonschema"], capture_output=True)
-        if probe.returncode != 0:
-            return None
-        python = base
-    else:
-        python = sys.executable
-    done = subprocess.run(
-        [python, "-c", script, str(SCHEMA)],
-        input=json.dumps(instance),
-        capture_output=True,
-        text=True,
-        check=True,
-    )
-    return json.loads(done.stdout)
+def schema_errors(instance: Any) -> list[str]:
+    """Problems of ``instance`` against schemas/report.schema.json (jsonschema is a dev dependency)."""
+    schema = json.loads(SCHEMA.read_text())
+    jsonschema.Draft202012Validator.check_schema(schema)
+    return [e.message for e in jsonschema.Draft202012Validator(schema).iter_errors(instance)]
 
 
 @pytest.fixture(scope="module")
@@ -114,13 +86,11 @@ def test_report_json_matches_the_schema(rendered: tuple[Path, Path, Any]) -> Non
     text = (out / "report.json").read_text()
     report = Report.model_validate_json(text)
     data = json.loads(text)
-    errors = schema_errors(data)
-    if errors is not None:
-        assert errors == []
-        # the validation is real: a wrong verdict and a missing field are caught
-        data["constraints"][0]["verdict"] = "fine"
-        del data["summary"]["broken-at-keys"]
-        assert len(schema_errors(data) or []) == 2
+    assert schema_errors(data) == []
+    # the validation is real: a wrong verdict and a missing field are caught
+    data["constraints"][0]["verdict"] = "fine"
+    del data["summary"]["broken-at-keys"]
+    assert len(schema_errors(data)) == 2
     assert report.summary.model_dump(by_alias=True) == {
         "total": 3,
         "guaranteed": 1,
