@@ -390,6 +390,9 @@ class Scene(Model):
     model_config = ConfigDict(title="inbetween scene", json_schema_extra={"$id": "scene.schema.json"})
 
     inbetween: Literal[1] = Field(description="Format version.")
+    description: str | None = Field(
+        None, description="What the scene shows, for people reading the file; the tool ignores it."
+    )
     canvas: Canvas
     timing: Timing
     interpolation: Interpolation = Interpolation()
