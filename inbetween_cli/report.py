@@ -10,9 +10,8 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from .constraints.check import CRITERIA, ConstraintResult, PartResult
-
-Verdict = Literal["guaranteed", "observed", "violated", "broken-at-keys"]
+from .constraints.check import ConstraintResult, PartResult
+from .constraints.verdict import CRITERIA, Verdict, combine, decide, worst
 
 
 class _Out(BaseModel):
@@ -214,19 +213,6 @@ def report_schema_text() -> str:
     return json.dumps(schema, indent=2, sort_keys=True, ensure_ascii=False) + "\n"
 
 
-_ORDER = ("guaranteed", "observed", "violated", "broken-at-keys")
-
-
-def _part_verdict(p: PartReport) -> str:
-    """A part's verdict from its criteria and its largest residual (as the checker decides)."""
-    if not p.criteria["keys"].ok:
-        return "broken-at-keys"
-    within = p.max_residual <= p.tolerance
-    if within and all(c.ok for c in p.criteria.values()):
-        return "guaranteed"
-    return "observed" if within else "violated"
-
-
 def merge(reports: list[Report]) -> Report:
     """Combine the reports of shards (or frame ranges) into the report of one run.
 
@@ -271,17 +257,18 @@ def merge(reports: list[Report]) -> Report:
                     "worst_t": best.worst_t,
                 }
             )
-            parts.append(merged.model_copy(update={"verdict": _part_verdict(merged)}))
-        worst = max(parts, key=lambda q: (_ORDER.index(q.verdict), q.max_residual / q.tolerance))
+            verdict = decide(merged.criteria, merged.max_residual, merged.tolerance)
+            parts.append(merged.model_copy(update={"verdict": verdict}))
+        bad = worst(parts)
         constraints.append(
             c.model_copy(
                 update={
-                    "verdict": max((q.verdict for q in parts), key=_ORDER.index),
-                    "max_residual": worst.max_residual,
-                    "worst_frame": worst.worst_frame,
-                    "worst_t": worst.worst_t,
-                    "tolerance": worst.tolerance,
-                    "unit": worst.unit,
+                    "verdict": combine(q.verdict for q in parts),
+                    "max_residual": bad.max_residual,
+                    "worst_frame": bad.worst_frame,
+                    "worst_t": bad.worst_t,
+                    "tolerance": bad.tolerance,
+                    "unit": bad.unit,
                     "parts": parts,
                 }
             )

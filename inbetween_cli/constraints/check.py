@@ -37,11 +37,11 @@ from ..geom.linmap import support
 from ..geom.trajectory import Track
 from ..timeline import Rig
 from .parts import ConstraintSpec, Part, Where
+from .verdict import CRITERIA, VERDICTS, combine, decide, worst
+
+__all__ = ["CRITERIA", "VERDICTS", "Checker", "ConstraintResult", "PartResult", "combine", "sample_times"]
 
 Array = NDArray[np.float64]
-
-VERDICTS = ("guaranteed", "observed", "violated", "broken-at-keys")
-CRITERIA = ("linear", "keys", "conformity", "unique")
 #: Two curves' weights agree when they differ by less than this (weights are O(1)).
 CONFORMITY_EPS = 1e-12
 #: Superposition error, relative to the data, below which a method counts as linear.
@@ -106,12 +106,7 @@ class ConstraintResult:
     @property
     def worst(self) -> PartResult:
         """The part with the largest residual relative to its tolerance."""
-        return max(self.parts, key=lambda p: (VERDICTS.index(p.verdict), p.max_residual / p.tolerance))
-
-
-def combine(verdicts: list[str]) -> str:
-    """The worst verdict: broken-at-keys > violated > observed > guaranteed."""
-    return max(verdicts, key=VERDICTS.index) if verdicts else "guaranteed"
+        return worst(self.parts)
 
 
 def sample_times(frame_times: Array, samples: int, scene_times: Array | None = None) -> Array:
@@ -676,15 +671,7 @@ class Checker:
             if at >= 0:
                 max_res, worst_t = top, float(self.detect[at])
                 worst_frame = self.frame_showing(worst_t)
-            within = max_res <= part.tolerance
-            if not criteria["keys"].ok:
-                verdict = "broken-at-keys"
-            elif all(c.ok for c in criteria.values()) and within:
-                verdict = "guaranteed"
-            elif within:
-                verdict = "observed"
-            else:
-                verdict = "violated"
+            verdict = decide(criteria, max_res, part.tolerance)
             results.append(
                 PartResult(
                     part.label,
