@@ -34,8 +34,8 @@ import numpy as np
 
 from bench.stress import stress_scene
 from inbetween_cli import pipeline
-from inbetween_cli.outdir import sha256
-from inbetween_cli.output import write_atomic
+from inbetween_cli.outfolder.atomic import write_atomic
+from inbetween_cli.outfolder.manifest import sha256
 from inbetween_cli.render import png, svg
 from inbetween_cli.render.build import FrameBuilder
 from inbetween_cli.scene.model import Scene

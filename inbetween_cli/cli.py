@@ -48,10 +48,33 @@ def _frames_option(value: str | None) -> tuple[int | None, int | None]:
         if not sep:
             hi = lo
     except ValueError:
-        raise click.BadParameter(f"{value!r}: expected A:B, A: or :B with whole frame numbers") from None
+        raise click.BadParameter(
+            f"{value!r}: expected A:B, A: or :B with whole frame numbers", param_hint="--frames"
+        ) from None
     if lo is not None and hi is not None and hi < lo:
-        raise click.BadParameter(f"{value!r}: empty range, {hi} is before {lo}")
+        raise click.BadParameter(f"{value!r}: empty range, {hi} is before {lo}", param_hint="--frames")
     return lo, hi
+
+
+def _frame_span(
+    scene: Any, first: int | None, last: int | None, value: str | None, doing: str, where: str = ""
+) -> tuple[int, int] | None:
+    """The frames of the scene's range that ``--frames`` selects, or None when it selects none.
+
+    A range reaching past the scene's is clamped to it, with a warning on stderr that
+    names the range used (``doing`` is "rendering" or "measuring").
+    """
+    lo, hi = scene.timing.frames
+    a = lo if first is None else max(lo, first)
+    b = hi if last is None else min(hi, last)
+    if a > b:
+        return None
+    if (first is not None and first < lo) or (last is not None and last > hi):
+        click.echo(
+            f"warning: {where}--frames {value} reaches past the scene's range {lo}:{hi}; {doing} frames {a}:{b}",
+            err=True,
+        )
+    return a, b
 
 
 def _formats_option(value: str) -> tuple[str, ...]:
@@ -113,14 +136,11 @@ def _limits(items: tuple[str, ...]) -> Any:
         raise click.BadParameter(str(err), param_hint="--limit") from None
 
 
-def _check_frames(scene: Any, first: int | None, last: int | None, limits: Any) -> None:
+def _check_frames(span: tuple[int, int], limits: Any) -> None:
     """Refuse more frames than the limit before any array of them is made."""
     from .limits import exceeded
 
-    lo, hi = scene.timing.frames
-    lo = lo if first is None else max(lo, first)
-    hi = hi if last is None else min(hi, last)
-    frames = max(0, hi - lo + 1)
+    frames = span[1] - span[0] + 1
     if frames > limits.frames:
         raise InbetweenError(exceeded("frames", frames, limits.frames, "frames"))
 
@@ -254,15 +274,18 @@ def render(
 
     try:
         loaded = read_scene(scene, limits=limits)
-        _check_frames(loaded.scene, first, last, limits)
+        span = _frame_span(loaded.scene, first, last, frames, "rendering")
+        if span is None:
+            lo, hi = loaded.scene.timing.frames
+            raise click.BadParameter(
+                f"{frames!r} selects no frame of the scene's range {lo}:{hi}", param_hint="--frames"
+            )
+        _check_frames(span, limits)
         job = plan(loaded.scene, first, last, formats, shard_k_n)
         _check_work(job, loaded.scene, limits, formats)
         if job.frames.shape[0] == 0:
-            lo, hi = loaded.scene.timing.frames
-            if shard_k_n is not None:
-                raise click.BadParameter(f"shard {shard} has no frames: there are fewer frames than shards")
             raise click.BadParameter(
-                f"{frames!r} selects no frame of the scene's range {lo}:{hi}", param_hint="--frames"
+                f"shard {shard} has no frames: there are fewer frames than shards", param_hint="--shard"
             )
         rig = compile_scene(loaded.scene)
         checked = check(loaded.scene, scene, job, samples, rig)
@@ -299,13 +322,44 @@ def render(
     sys.exit(_exit_code(checked.report, strict))
 
 
+def _json_entry(
+    path: str, report: Any = None, problems: Any = (), message: str | None = None
+) -> dict[str, Any]:
+    """One file of ``validate --json``: the same keys for a valid file and an invalid one.
+
+    An error's ``line``, ``column`` and ``field`` are null when the problem has no place
+    in the file (a resource limit, an unreadable file).
+    """
+    errors = [
+        {
+            "file": p.file,
+            "line": p.line or None,
+            "column": p.column or None,
+            "field": p.path or None,
+            "message": p.message,
+        }
+        for p in problems
+    ]
+    if message is not None:
+        errors.append({"file": path, "line": None, "column": None, "field": None, "message": message})
+    return {
+        "file": path,
+        "valid": report is not None,
+        "errors": errors,
+        "report": None if report is None else report.model_dump(mode="json", by_alias=True),
+    }
+
+
 @main.command()
 @click.argument("scenes", nargs=-1, required=True, type=click.Path(dir_okay=False))
 @click.option("--frames", "frames", default=None, metavar="A:B", help="Measure only frames A..B.")
 @_samples_option
 @_strict_option
 @click.option(
-    "--json", "as_json", is_flag=True, help="Print the report JSON to stdout (a list for several scenes)."
+    "--json",
+    "as_json",
+    is_flag=True,
+    help='Print one JSON document to stdout, {"files": [...]}: each scene\'s report or its errors.',
 )
 @_limit_option
 @click.option("-q", "--quiet", is_flag=True, help="Print problems only.")
@@ -326,30 +380,36 @@ def validate(
     import json
 
     from .pipeline import check, plan
-    from .report import to_json
     from .scene.load import read_scene
 
     first, last = _frames_option(frames)
     limits = _limits(limit)
-    invalid, code, reports = False, EXIT_OK, []
+    invalid, code, entries = False, EXIT_OK, []
     for path in scenes:
         try:
             loaded = read_scene(path, limits=limits)
-            _check_frames(loaded.scene, first, last, limits)
+            span = _frame_span(loaded.scene, first, last, frames, "measuring", f"{path}: ")
+            if span is None:
+                lo, hi = loaded.scene.timing.frames
+                raise InbetweenError(f"--frames {frames!r} selects no frame of the scene's range {lo}:{hi}")
+            _check_frames(span, limits)
             job = plan(loaded.scene, first, last)
             _check_work(job, loaded.scene, limits)
         except SceneError as err:
             invalid = True
             for problem in err.problems:
                 click.echo(str(problem), err=True)
+            entries.append(_json_entry(path, problems=err.problems))
             continue
         except InbetweenError as err:
             invalid = True
             click.echo(f"error: {path}: {err}", err=True)
+            entries.append(_json_entry(path, message=str(err)))
             continue
         report = check(loaded.scene, path, job, samples).report
-        reports.append(report)
-        code = max(code, _exit_code(report, strict))
+        status = _exit_code(report, strict)
+        code = max(code, status)
+        entries.append(_json_entry(path, report=report))
         if as_json:
             continue
         if not quiet:
@@ -357,14 +417,11 @@ def validate(
             click.echo(
                 f"{path}: ok: {len(s.curves)} curves, frames {s.timing.frames[0]}..{s.timing.frames[1]}"
             )
-        if report.constraints and (not quiet or code):
+        if report.constraints and (not quiet or status):
             for line in _table(report):
                 click.echo(line)
     if as_json:
-        if len(scenes) == 1 and reports:
-            click.echo(to_json(reports[0]), nl=False)
-        elif reports:
-            click.echo(json.dumps([json.loads(to_json(r)) for r in reports], indent=2, ensure_ascii=False))
+        click.echo(json.dumps({"files": entries}, indent=2, ensure_ascii=False))
     sys.exit(EXIT_INPUT if invalid else code)
 
 
@@ -389,7 +446,7 @@ def snap(scene: str, out_file: str | None, in_place: bool, force: bool, quiet: b
     """
     import os
 
-    from .output import write_atomic
+    from .outfolder.atomic import write_atomic
     from .scene.load import read_scene, read_text
     from .snap import rewrite, snap_keys
 
@@ -451,7 +508,7 @@ def report_merge(dirs: tuple[str, ...], out_dir: str | None, strict: bool, force
 
     from pydantic import ValidationError
 
-    from .outdir import OutputDir, sha256
+    from .outfolder.manifest import OutputFolder, sha256
     from .report import Report, merge, to_json, to_markdown
 
     reports = []
@@ -473,7 +530,7 @@ def report_merge(dirs: tuple[str, ...], out_dir: str | None, strict: bool, force
         click.echo(text, nl=False)
     else:
         try:
-            with OutputDir(out_dir, sha256(text.encode()), force) as out:
+            with OutputFolder(out_dir, sha256(text.encode()), force) as out:
                 out.claim(["report.json", "report.md"])
                 out.write("report.json", text.encode("utf-8"), sha256(text.encode()))
                 out.write("report.md", to_markdown(merged).encode("utf-8"), sha256(text.encode()))

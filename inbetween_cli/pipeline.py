@@ -23,8 +23,8 @@ from . import __version__
 from .constraints.check import Checker, ConstraintResult
 from .constraints.parts import expand
 from .errors import RenderError
-from .outdir import OutputDir, sha256
-from .output import write_atomic
+from .outfolder.atomic import write_atomic
+from .outfolder.manifest import OutputFolder, sha256
 from .render.build import FrameBuilder
 from .render.frame import Frame, Marker
 from .report import Report, build_report, to_json, to_markdown
@@ -285,7 +285,7 @@ def render(
 
     written: list[str] = []
     skipped: list[str] = []
-    with OutputDir(out_dir, key, force) as out:
+    with OutputFolder(out_dir, key, force) as out:
         todo: list[int] = []
         for i, number in enumerate(job.frames):
             names = [frame_name(int(number), fmt) for fmt in job.formats]

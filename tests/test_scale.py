@@ -30,7 +30,7 @@ from bench.stress import stress_scene  # noqa: E402
 from bench.synfig import to_sif  # noqa: E402
 from inbetween_cli import pipeline  # noqa: E402
 from inbetween_cli.cli import main  # noqa: E402
-from inbetween_cli.outdir import MANIFEST  # noqa: E402
+from inbetween_cli.outfolder.manifest import MANIFEST  # noqa: E402
 from inbetween_cli.render import svg  # noqa: E402
 from inbetween_cli.render.build import FrameBuilder  # noqa: E402
 from inbetween_cli.scene.model import Scene  # noqa: E402

@@ -8,12 +8,13 @@
   stale lock over, re-renders only what is missing, and the folder then equals a
   fresh render byte for byte.
 * While a render runs, a second one into the same folder refuses with a clear
-  message; so does a render that finds the lock of any live process.
+  message naming the holder; a lock file no process holds (its render died, or it
+  is empty or garbled) is free, whatever pid it names.
 * Files that are not the tool's (``notes.txt``, a user's ``frame_0007.svg``, a frame
   the user edited) survive renders, ``--resume`` and, when not in the way,
   ``--force``, byte for byte; a render that would overwrite one refuses (exit 2) and
   writes nothing; ``--force`` overwrites exactly the files in the way.
-* ENOSPC and EACCES, simulated in :mod:`inbetween_cli.output` after a few files:
+* ENOSPC and EACCES, simulated in :mod:`inbetween_cli.outfolder.atomic` after a few files:
   exit 2, a message naming the file and the reason, the frames written before stay,
   valid and recorded, and ``--resume`` completes the set. A real read-only folder is
   tried too, unless the tests run as root (root writes anyway).
@@ -29,7 +30,6 @@ import signal
 import socket
 import subprocess
 import sys
-import tempfile
 import time
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -40,9 +40,8 @@ from click.testing import CliRunner, Result
 from PIL import Image
 
 from bench.stress import stress_scene
-from inbetween_cli import output
 from inbetween_cli.cli import main
-from inbetween_cli.outdir import LOCK, MANIFEST
+from inbetween_cli.outfolder import LOCK, MANIFEST, atomic
 
 TINY = """\
 inbetween: 1
@@ -210,29 +209,94 @@ def test_unreadable_lock_is_stale(tiny: Path, tmp_path: Path, content: str) -> N
     assert not (out / LOCK).exists()
 
 
+_HOLD = """\
+import fcntl, os, sys, time
+from inbetween_cli.outfolder.lock import FolderLock
+folder, how = sys.argv[1], sys.argv[2]
+if how == "lock":
+    FolderLock(folder).acquire()
+else:  # the kernel lock taken, the pid not yet recorded
+    fd = os.open(os.path.join(folder, ".inbetween.lock"), os.O_RDWR | os.O_CREAT)
+    fcntl.flock(fd, fcntl.LOCK_EX)
+print("locked", flush=True)
+time.sleep(60)
+"""
+
+
+def _holder(folder: Path, how: str = "lock") -> subprocess.Popen[str]:
+    """A process that holds ``folder``'s lock until killed."""
+    proc = subprocess.Popen(
+        [sys.executable, "-c", _HOLD, str(folder), how], stdout=subprocess.PIPE, text=True
+    )
+    assert proc.stdout is not None and proc.stdout.readline() == "locked\n"
+    return proc
+
+
 def test_live_lock_refuses_a_second_render(tiny: Path, tmp_path: Path) -> None:
     out = tmp_path / "out"
     out.mkdir()
     (out / "notes.txt").write_text("mine\n", encoding="utf-8")
-    sleeper = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
+    holder = _holder(out)
     try:
-        (out / LOCK).write_text(
-            json.dumps({"pid": sleeper.pid, "host": socket.gethostname()}), encoding="utf-8"
-        )
+        assert json.loads((out / LOCK).read_text(encoding="utf-8")) == {
+            "pid": holder.pid,
+            "host": socket.gethostname(),
+        }
         before = snapshot(out)
         result = render(tiny, out)
         assert result.exit_code == 2
         assert result.stderr.splitlines() == [
-            f"error: {out}: another render is writing here (pid {sleeper.pid} on {socket.gethostname()}); "
-            f"wait for it, or remove {out / LOCK} if that process is gone"
+            f"error: {out}: another render is writing here (pid {holder.pid} on {socket.gethostname()}); "
+            "wait for it to finish"
         ]
         assert snapshot(out) == before  # nothing written, the lock left alone
         assert render(tiny, out, "--force").exit_code == 2  # --force does not break a live lock
         assert render(tiny, out, "--resume").exit_code == 2
     finally:
+        holder.kill()
+        holder.wait()
+        assert holder.stdout is not None
+        holder.stdout.close()
+    assert render(tiny, out).exit_code == 0  # its process is gone: the kernel let the lock go
+    assert not (out / LOCK).exists()
+
+
+def test_a_lock_held_before_its_pid_is_recorded_still_refuses(tiny: Path, tmp_path: Path) -> None:
+    # the old lock counted an empty lock file as stale even while its writer lived
+    out = tmp_path / "out"
+    out.mkdir()
+    holder = _holder(out, "flock-only")
+    try:
+        assert (out / LOCK).read_bytes() == b""
+        result = render(tiny, out)
+        assert result.exit_code == 2
+        assert result.stderr.splitlines() == [
+            f"error: {out}: another render is writing here (its pid is not recorded); wait for it to finish"
+        ]
+        assert not frame_files(out)
+    finally:
+        holder.kill()
+        holder.wait()
+        assert holder.stdout is not None
+        holder.stdout.close()
+
+
+def test_a_lock_file_naming_a_live_process_that_holds_nothing_is_free(tiny: Path, tmp_path: Path) -> None:
+    # the kernel knows the holder: a pid written in the file is only a message
+    out = tmp_path / "out"
+    out.mkdir()
+    sleeper = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
+    try:
+        (out / LOCK).write_text(
+            json.dumps({"pid": sleeper.pid, "host": socket.gethostname()}), encoding="utf-8"
+        )
+        result = render(tiny, out)
+        assert result.exit_code == 0, result.stderr
+        assert not (out / LOCK).exists()
+        assert len(frame_files(out)) == 20
+    finally:
         sleeper.kill()
         sleeper.wait()
-    assert render(tiny, out).exit_code == 0  # once it is gone, the lock is stale
 
 
 # --- foreign files ---------------------------------------------------------------------------
@@ -347,10 +411,10 @@ def _is_frame(data: bytes) -> bool:
 
 
 class _FailingOS:
-    """``os`` as :mod:`inbetween_cli.output` sees it: frame writes fail after ``after`` frames.
+    """``os`` as :mod:`inbetween_cli.outfolder.atomic` sees it: frame writes fail after ``after`` frames.
 
     ``at`` is where: ``write`` (the data does not fit: ENOSPC), ``replace`` (the rename
-    into place) or ``mkstemp`` (no file can be made in the folder: EACCES, EROFS).
+    into place) or ``create`` (no file can be made in the folder: EACCES, EROFS).
     The manifest and the reports are still written, as a small file often still fits.
     """
 
@@ -382,7 +446,18 @@ class _FailingOS:
                     proxy.fail(handle.name)
                 return handle.write(data)
 
+            def flush(self) -> None:
+                handle.flush()
+
+            def fileno(self) -> int:
+                return handle.fileno()
+
         return Handle()
+
+    def open(self, path: str, flags: int, mode: int = 0o777) -> int:
+        if os.path.basename(path).startswith(".inbetween-") and self.failing("create"):
+            self.fail(os.path.dirname(path))
+        return os.open(path, flags, mode)
 
     def replace(self, src: str, dst: str) -> None:
         is_frame = os.path.basename(dst).startswith("frame_")
@@ -392,25 +467,9 @@ class _FailingOS:
         self.frames += is_frame
 
 
-class _FailingTempfile:
-    """``tempfile`` for :mod:`inbetween_cli.output`, failing to make a frame's temporary."""
-
-    def __init__(self, proxy: _FailingOS) -> None:
-        self.proxy = proxy
-
-    def __getattr__(self, name: str) -> Any:
-        return getattr(tempfile, name)
-
-    def mkstemp(self, **kwargs: Any) -> tuple[int, str]:
-        if self.proxy.failing("mkstemp"):
-            self.proxy.fail(str(kwargs.get("dir")))
-        return tempfile.mkstemp(**kwargs)
-
-
 def _failing(monkeypatch: pytest.MonkeyPatch, error: int, after: int, at: str) -> _FailingOS:
     proxy = _FailingOS(error, after, at)
-    monkeypatch.setattr(output, "os", proxy)
-    monkeypatch.setattr(output, "tempfile", _FailingTempfile(proxy))
+    monkeypatch.setattr(atomic, "os", proxy)
     return proxy
 
 
@@ -419,7 +478,7 @@ def _failing(monkeypatch: pytest.MonkeyPatch, error: int, after: int, at: str) -
     [
         (errno.ENOSPC, "write", "no space left on device"),
         (errno.ENOSPC, "replace", "no space left on device"),
-        (errno.EACCES, "mkstemp", "permission denied"),
+        (errno.EACCES, "create", "permission denied"),
         (errno.EACCES, "replace", "permission denied"),
         (errno.EROFS, "replace", "read-only file system"),
     ],
@@ -453,7 +512,7 @@ def test_disk_full_and_no_permission(
     manifest = json.loads((out / MANIFEST).read_text(encoding="utf-8"))["files"]
     # recorded as finished; a folder where no file can be made keeps the manifest saved
     # before the first frame, which lists them as pending (they are re-rendered)
-    recorded = at != "mkstemp"
+    recorded = at != "create"
     assert all((manifest[p.name]["sha256"] is not None) == recorded for p in kept)
     before = {p.name: p.read_bytes() for p in kept}
 
@@ -478,8 +537,8 @@ def test_manifest_that_cannot_be_written(tiny: Path, tmp_path: Path, monkeypatch
             raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), dst)
         real(src, dst)
 
-    monkeypatch.setattr(output, "os", type("OS", (), {"__getattr__": lambda s, n: getattr(os, n)})())
-    monkeypatch.setattr(output.os, "replace", replace, raising=False)
+    monkeypatch.setattr(atomic, "os", type("OS", (), {"__getattr__": lambda s, n: getattr(os, n)})())
+    monkeypatch.setattr(atomic.os, "replace", replace, raising=False)
     result = render(tiny, out)
     assert result.exit_code == 2
     assert result.stderr.splitlines() == [f"error: {out / MANIFEST}: cannot write: no space left on device"]

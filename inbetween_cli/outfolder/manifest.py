@@ -1,4 +1,4 @@
-"""The output folder: a manifest of what the tool wrote, a lock, and no clobbering.
+"""The output folder's manifest: what the tool wrote there, so it never clobbers a file.
 
 ``DIR/inbetween-manifest.json`` lists every file the tool wrote there, with its
 SHA-256 and a hash of the inputs it was made from (scene, options, tool version). A
@@ -9,11 +9,14 @@ from the same inputs.
 
 Entries are recorded as *pending* before their files are written and completed after,
 so a render killed at any point leaves a manifest that claims every file it may have
-written; files themselves are written atomically (:func:`~.output.write_atomic`).
+written; files themselves are written atomically (:func:`~.atomic.write_atomic`).
 
-``DIR/.inbetween.lock`` holds the pid and host of the render in progress; a second
-render refuses while that process lives, and a lock left by a dead process is taken
-over.
+Renders into one folder add to its manifest: the shards of a job rendered one after
+another into one folder (each with its own report file) end with one manifest that
+lists all their files. ``scene_sha256`` is the scene of the latest render.
+
+The folder is held under :class:`~.lock.FolderLock` from opening to closing, so the
+manifest is read, changed and saved by one render at a time.
 """
 
 from __future__ import annotations
@@ -21,15 +24,14 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import socket
 from dataclasses import dataclass, field
 from typing import Any
 
-from .errors import RenderError
-from .output import describe, ensure_dir, write_atomic
+from ..errors import RenderError
+from .atomic import ensure_dir, write_atomic
+from .lock import FolderLock
 
 MANIFEST = "inbetween-manifest.json"
-LOCK = ".inbetween.lock"
 
 
 def sha256(data: bytes) -> str:
@@ -46,42 +48,34 @@ def file_sha256(path: str) -> str | None:
         return None
 
 
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
-
-
 @dataclass
-class OutputDir:
+class OutputFolder:
     """An output folder opened for one render (use as a context manager).
 
     Parameters
     ----------
     path : str
-    scene_hash : str
-        Hash of the scene's content, recorded in the manifest.
+    scene_hash : str or None
+        Hash of the scene's content, recorded in the manifest; ``None`` keeps the one
+        recorded (``report merge`` writing into a shards' folder).
     force : bool
         Overwrite files the tool did not write (still never deletes any).
     """
 
     path: str
-    scene_hash: str
+    scene_hash: str | None
     force: bool = False
     entries: dict[str, dict[str, Any]] = field(default_factory=dict)
-    _locked: bool = False
+    _lock: FolderLock | None = None
     #: Entries changed since the manifest was last saved (a refused render saves nothing).
     _dirty: bool = False
 
     # --- lifetime ----------------------------------------------------------------------
 
-    def __enter__(self) -> OutputDir:
+    def __enter__(self) -> OutputFolder:
         ensure_dir(self.path)
-        self._lock()
+        self._lock = FolderLock(self.path)
+        self._lock.acquire()
         try:
             self._load()
         except BaseException:
@@ -99,53 +93,10 @@ class OutputDir:
         finally:
             self._unlock()
 
-    def _lock(self) -> None:
-        lock = os.path.join(self.path, LOCK)
-        me = {"pid": os.getpid(), "host": socket.gethostname()}
-        for _ in range(2):
-            try:
-                fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
-            except FileExistsError:
-                holder = self._holder(lock)
-                if holder is not None:
-                    raise RenderError(
-                        f"{self.path}: another render is writing here (pid {holder['pid']} on {holder['host']}); "
-                        f"wait for it, or remove {lock} if that process is gone"
-                    ) from None
-                try:  # stale: its process is gone
-                    os.unlink(lock)
-                except FileNotFoundError:
-                    pass
-                except OSError as err:
-                    raise RenderError(describe(err, lock)) from None
-                continue
-            except OSError as err:
-                raise RenderError(describe(err, lock)) from None
-            with os.fdopen(fd, "w") as fh:
-                json.dump(me, fh)
-            self._locked = True
-            return
-        raise RenderError(f"{lock}: cannot take the lock")
-
-    def _holder(self, lock: str) -> dict[str, Any] | None:
-        """The live process holding ``lock``, or ``None`` when the lock is stale."""
-        try:
-            with open(lock, encoding="utf-8") as fh:
-                holder = json.load(fh)
-            pid, host = int(holder["pid"]), str(holder["host"])
-        except (OSError, ValueError, KeyError, TypeError):
-            return None  # unreadable or half-written: its writer died
-        if host != socket.gethostname():
-            return holder  # cannot tell whether a process on another host lives
-        return holder if _alive(pid) and pid != os.getpid() else None
-
     def _unlock(self) -> None:
-        if self._locked:
-            try:
-                os.unlink(os.path.join(self.path, LOCK))
-            except OSError:
-                pass
-            self._locked = False
+        if self._lock is not None:
+            self._lock.release()
+            self._lock = None
 
     def _load(self) -> None:
         path = os.path.join(self.path, MANIFEST)
@@ -157,6 +108,8 @@ class OutputDir:
             if data.get("inbetween_manifest") != 1 or not isinstance(data.get("files"), dict):
                 raise ValueError("not an inbetween manifest")
             self.entries = {str(k): dict(v) for k, v in data["files"].items()}
+            if self.scene_hash is None and isinstance(data.get("scene_sha256"), str):
+                self.scene_hash = data["scene_sha256"]
         except (OSError, ValueError, AttributeError, TypeError):
             if not self.force:
                 raise RenderError(

@@ -1,0 +1,99 @@
+"""``write_atomic``: durable (the file and its folder are fsynced), modes as ``open()`` gives.
+
+It never reads or changes the process-wide umask (another thread could create a file
+with a wrong mode while it was changed): new files are created with mode 0666 and the
+kernel applies the umask.
+"""
+
+from __future__ import annotations
+
+import os
+import stat
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from inbetween_cli.outfolder import atomic
+
+
+class _Recording:
+    """``os`` as :mod:`inbetween_cli.outfolder.atomic` sees it, noting fsync and umask calls."""
+
+    def __init__(self) -> None:
+        self.synced: list[str] = []  # "file" or "folder", in order
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(os, name)
+
+    def fsync(self, fd: int) -> None:
+        kind = "folder" if stat.S_ISDIR(os.fstat(fd).st_mode) else "file"
+        self.synced.append(kind)
+        os.fsync(fd)
+
+    def replace(self, src: str, dst: str) -> None:
+        self.synced.append("rename")
+        os.replace(src, dst)
+
+    def umask(self, mask: int) -> int:
+        raise AssertionError("write_atomic changed the umask")
+
+
+@pytest.fixture
+def recording(monkeypatch: pytest.MonkeyPatch) -> _Recording:
+    proxy = _Recording()
+    monkeypatch.setattr(atomic, "os", proxy)
+    return proxy
+
+
+def test_the_file_is_synced_before_the_rename_and_the_folder_after(
+    tmp_path: Path, recording: _Recording
+) -> None:
+    target = tmp_path / "frame_0000.svg"
+    atomic.write_atomic(str(target), b"<svg/>")
+    assert target.read_bytes() == b"<svg/>"
+    expected = ["file", "rename", "folder"] if os.name == "posix" else ["file", "rename"]
+    assert recording.synced == expected
+    atomic.write_atomic(str(target), b"<svg></svg>")  # replacing, too
+    assert recording.synced == expected * 2
+    assert target.read_bytes() == b"<svg></svg>"
+    assert [p.name for p in tmp_path.iterdir()] == ["frame_0000.svg"]
+
+
+def test_a_folder_that_cannot_be_synced_is_not_an_error(
+    tmp_path: Path, recording: _Recording, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def fsync(fd: int) -> None:
+        if stat.S_ISDIR(os.fstat(fd).st_mode):
+            raise OSError(22, "Invalid argument")  # some network file systems
+        os.fsync(fd)
+
+    monkeypatch.setattr(recording, "fsync", fsync, raising=False)
+    atomic.write_atomic(str(tmp_path / "a.txt"), b"x")
+    assert (tmp_path / "a.txt").read_bytes() == b"x"
+
+
+@pytest.mark.skipif(os.name != "posix", reason="POSIX permissions")
+@pytest.mark.parametrize("mask", [0o022, 0o077, 0o002])
+def test_new_files_get_the_mode_open_gives_without_touching_the_umask(
+    tmp_path: Path, recording: _Recording, mask: int
+) -> None:
+    old = os.umask(mask)
+    try:
+        atomic.write_atomic(str(tmp_path / "new.txt"), b"x")
+        with open(tmp_path / "plain.txt", "wb"):
+            pass
+    finally:
+        os.umask(old)
+    mode = (tmp_path / "new.txt").stat().st_mode & 0o7777
+    assert mode == 0o666 & ~mask == (tmp_path / "plain.txt").stat().st_mode & 0o7777
+
+
+@pytest.mark.skipif(os.name != "posix", reason="POSIX permissions")
+def test_a_replaced_file_keeps_its_mode(tmp_path: Path, recording: _Recording) -> None:
+    target = tmp_path / "report.json"
+    target.write_bytes(b"old")
+    target.chmod(0o640)
+    atomic.write_atomic(str(target), b"new")
+    assert target.read_bytes() == b"new"
+    assert target.stat().st_mode & 0o7777 == 0o640
