@@ -1,12 +1,13 @@
-"""Frame → PNG bytes: anti-aliased drawing with aggdraw on a Pillow image.
+"""Frame → PNG bytes: anti-aliased drawing with aggdraw, and a small PNG encoder.
 
 Why aggdraw: measured on this project's machine for 200 filled and stroked cubic
 curves at 1920×1080, Pillow's ImageDraw is aliased (and 4× supersampling costs
-0.7-1.1 s a frame); aggdraw (the AGG rasteriser for Pillow images, a 1 MB wheel)
-anti-aliases and draws cubic Béziers natively in about 48 ms; skia-python is a little
-faster but a 50 MB wheel, pycairo needs a system library build. The geometry is the
-SVG's: the same points, the same cubic segments, the same stroke widths, and AGG's
-miter joins and butt caps, which are SVG's defaults.
+0.7-1.1 s a frame); aggdraw (the AGG rasteriser, a 1 MB wheel) anti-aliases and
+draws cubic Béziers natively in about 48 ms; skia-python is a little faster but a
+50 MB wheel, pycairo needs a system library build. AGG draws into its own buffer
+(no Pillow image is involved). The geometry is the SVG's: the same points, the same
+cubic segments and moves, the same stroke widths, and AGG's miter joins and butt
+caps, which are SVG's defaults.
 """
 
 from __future__ import annotations
@@ -125,28 +126,48 @@ def _chunk(kind: bytes, data: bytes) -> bytes:
 
 
 def _compress(data: bytes | np.ndarray, level: int) -> bytes:
-    """Zlib stream of ``data``: ISA-L (python-isal) when installed, else the stdlib."""
+    """Zlib stream of ``data``: zlib-ng (the ``zlib-ng`` package) when installed, else the stdlib.
+
+    Both are deterministic: the stream is a function of ``data`` and ``level`` only
+    (for one version of the library). ISA-L, used before, is not: rendering
+    ``samples/gallery.yaml`` in fresh processes gave frames whose deflate streams
+    differed for identical pixels (frames 1 and 15 in one run of 16, frames 36-41 in
+    another), although no difference could be provoked within one process (garbage
+    in its level buffer, state or output buffer, input alignment and stack depth all
+    gave the same stream). Measured here (best of 15, level 1, filter none), zlib-ng
+    takes 2.3 ms and 58.6 kB for a 960×540 gallery frame and 13.0 ms and 154 kB for a
+    1920×1080 one; ISA-L took 1.4 ms / 52.7 kB and 7.3 ms / 115 kB, the stdlib's zlib
+    16.3 ms / 51.6 kB and 49.9 ms / 102 kB, zlib-ng level 2 3.6 ms / 53.5 kB and
+    20.2 ms / 118 kB.
+    """
     try:
-        from isal import isal_zlib
-    except ImportError:  # pragma: no cover - isal is a dependency; keep working without it
+        from zlib_ng import zlib_ng
+    except ImportError:  # pragma: no cover - zlib-ng is a dependency; keep working without it
         return zlib.compress(data, level)
-    return isal_zlib.compress(data, min(level, 3))
+    return zlib_ng.compress(data, level)
 
 
 def encode(pixels: bytes, width: int, height: int, channels: int, level: int = 1) -> bytes:
     """A PNG file of 8-bit RGB (``channels=3``) or RGBA (4) pixels, row-major.
 
-    Every row gets filter type 0 (none) and the image one IDAT chunk compressed at
-    ``level``. Measured on 1920×1080 line art (``make bench`` prints the table): ISA-L
-    at level 1 takes about a sixteenth of Pillow's ``compress_level=1`` time and makes
-    smaller files, because Pillow's adaptive row filters cost more than they save on
-    flat colour; the Up and Sub filters make larger files here, zlib-ng at level 1 is
-    slower and larger, ISA-L level 2 is 1 % smaller for a little more time.
+    Every row gets filter type 0 (none) and the image one IDAT chunk, compressed at
+    ``level`` by :func:`_compress`; no other chunk is written, so the bytes are a
+    function of the pixels (and ``level``) only. Filter none: on flat-colour line art
+    the adaptive row filters of Pillow cost more time than they save in size.
 
     Parameters
     ----------
     pixels : bytes
-        ``height * width * channels`` bytes.
+        ``height * width * channels`` bytes, rows top to bottom.
+    width, height : int
+    channels : {3, 4}
+    level : int
+        Deflate level, 0-9.
+
+    Returns
+    -------
+    bytes
+        The PNG file.
     """
     stride = width * channels
     rows = np.empty((height, stride + 1), dtype=np.uint8)
