@@ -9,7 +9,7 @@ DEV_STAMP := $(VENV)/.installed-dev
 # extra arguments for `make bench`, e.g. make bench ARGS=--quick
 ARGS ?=
 
-.PHONY: demo test lint format types schemas schemas-check check bench bench-quick bench-synfig fuzz clean
+.PHONY: demo test lint format types schemas schemas-check samples samples-check check bench bench-quick bench-synfig fuzz clean
 
 # the tool and what rendering needs: `pip install -e .`
 $(RUN_STAMP): pyproject.toml
@@ -52,9 +52,17 @@ schemas-check: $(RUN_STAMP)
 	$(BIN)/inbetween schema | diff -u schemas/scene.schema.json -
 	$(BIN)/inbetween schema --report | diff -u schemas/report.schema.json -
 
+# every sample from its generator in tools/samples/ (the constraint samples snapped)
+samples: $(RUN_STAMP)
+	$(BIN)/python -m tools.samples
+
+# fails when a committed sample is not what its generator makes: run `make samples`
+samples-check: $(RUN_STAMP)
+	$(BIN)/python -m tools.samples --check
+
 # the cheap checks first, the suite last (it also fails on stale samples and schemas)
 # TODO: add `types` once mypy is clean
-check: lint schemas-check test
+check: lint schemas-check samples-check test
 
 bench: $(RUN_STAMP)
 	$(BIN)/python -m bench $(ARGS)

@@ -1,7 +1,8 @@
 """Every sample's constraint verdicts, exactly, and why the not-guaranteed ones are not.
 
-Each file in ``samples/`` must be listed in :data:`EXPECTED` (a new sample cannot go
-untested). The verdicts are the checker's over the scene's whole frame range with the
+Each scene in ``samples/`` must be listed in :data:`EXPECTED` (a new sample cannot go
+untested), be what its generator in ``tools/samples/`` makes (run ``make samples``),
+carry a description and have its row in ``samples/README.md``. The verdicts are the checker's over the scene's whole frame range with the
 default extra samples, as ``inbetween validate`` prints them; for every part that is
 not guaranteed, :data:`REASONS` names the one criterion that fails and a phrase of
 its reason.
@@ -9,6 +10,8 @@ its reason.
 
 from __future__ import annotations
 
+import json
+import re
 from functools import cache
 from pathlib import Path
 
@@ -18,8 +21,11 @@ from inbetween_cli.constraints.check import ConstraintResult
 from inbetween_cli.pipeline import check, overlay_markers, plan
 from inbetween_cli.scene.load import read_scene
 from inbetween_cli.snap import snap_keys
+from tools.samples import SAMPLES as GENERATORS
+from tools.samples import generate
 
 SAMPLES = Path(__file__).resolve().parent.parent / "samples"
+SCENES = sorted(p.name for p in SAMPLES.iterdir() if p.is_file() and p.suffix in (".yaml", ".json"))
 
 #: sample file → {constraint name: verdict}
 EXPECTED: dict[str, dict[str, str]] = {
@@ -69,8 +75,55 @@ def results(name: str) -> dict[str, ConstraintResult]:
 
 
 def test_every_sample_is_listed() -> None:
-    files = {p.name for p in SAMPLES.iterdir() if p.is_file()}
-    assert files == set(EXPECTED), "add new samples to EXPECTED (and remove deleted ones)"
+    assert set(SCENES) == set(EXPECTED), "add new samples to EXPECTED (and remove deleted ones)"
+    others = {p.name for p in SAMPLES.iterdir()} - set(SCENES)
+    assert others == {"README.md"}, "samples/ holds scenes and its README only"
+
+
+def test_every_sample_has_a_generator() -> None:
+    assert set(GENERATORS) == set(SCENES), "add the sample's module to tools/samples/ (SAMPLES)"
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test_sample_is_what_its_generator_makes(name: str) -> None:
+    """Fails when a committed sample is stale or edited by hand: run `make samples`."""
+    committed = (SAMPLES / name).read_text(encoding="utf-8")
+    assert committed == generate(name), f"samples/{name} is not what tools/samples/ makes: run make samples"
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test_sample_has_a_description(name: str) -> None:
+    """YAML: an opening comment after the schema line; JSON: a ``description`` field."""
+    text = (SAMPLES / name).read_text(encoding="utf-8")
+    if name.endswith(".json"):
+        description = json.loads(text).get("description")
+        assert isinstance(description, str)
+        assert read_scene(SAMPLES / name).scene.description == description
+    else:
+        comment = [line for line in text.splitlines()[1:] if line.startswith("#")]
+        description = " ".join(line.lstrip("# ") for line in comment)
+    assert len(description) > 80, description
+    if EXPECTED[name]:
+        assert "Expected verdict" in description
+    else:
+        assert "No constraints" in description
+
+
+def readme_rows() -> dict[str, dict[str, str]]:
+    """``samples/README.md``'s table: sample → {constraint: verdict} of its verdicts column."""
+    rows: dict[str, dict[str, str]] = {}
+    for line in (SAMPLES / "README.md").read_text(encoding="utf-8").splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) != 3 or not re.fullmatch(r"`[\w.-]+`", cells[0]):
+            continue
+        verdicts = dict(re.findall(r"`([\w-]+)` (guaranteed|observed|violated|broken-at-keys)", cells[2]))
+        assert verdicts or cells[2] == "no constraints", line
+        rows[cells[0].strip("`")] = verdicts
+    return rows
+
+
+def test_readme_table_lists_every_sample_with_its_verdicts() -> None:
+    assert readme_rows() == EXPECTED, "samples/README.md: one row per sample, its verdicts as in EXPECTED"
 
 
 def test_reasons_name_not_guaranteed_constraints_only() -> None:

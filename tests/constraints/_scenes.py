@@ -1,8 +1,8 @@
 """Scene builders shared by the constraint tests.
 
-Geometry is computed with the product's own spatial basis (``CurveBasis``), so a
-scene built here satisfies its constraints at the keys up to round-off; the tests
-then look at what the checker says about the inbetweens.
+Geometry is drawn with the samples' shapes (``tools/samples/shapes.py``, on the product's
+own spatial basis), so a scene built here satisfies its constraints at the keys up to
+round-off; the tests then look at what the checker says about the inbetweens.
 """
 
 from __future__ import annotations
@@ -16,6 +16,7 @@ from inbetween_cli.constraints.check import ConstraintResult
 from inbetween_cli.geom.basis import CurveBasis
 from inbetween_cli.pipeline import check, plan
 from inbetween_cli.scene.model import Scene
+from tools.samples import shapes
 
 CENTRE = np.array([270.0, 250.0])
 RADIUS = 110.0
@@ -31,23 +32,13 @@ NOSE_LOCAL = np.array([[0, 0], [0, 0], [40, 60], [5, 70], [-30, 60], [-46, 30], 
 
 
 def circle_cvs(centre: np.ndarray = CENTRE, radius: float = RADIUS) -> np.ndarray:
-    """12 CVs of a closed cubic Bézier circle (four 90° arcs)."""
-    kappa = 4.0 / 3.0 * np.tan(np.pi / 8)
-    out = []
-    for j in range(4):
-        a0 = np.radians(-135.0 + 90.0 * j)
-        a1 = a0 + np.pi / 2
-        p0, p1 = np.array([np.cos(a0), np.sin(a0)]), np.array([np.cos(a1), np.sin(a1)])
-        t0, t1 = np.array([-np.sin(a0), np.cos(a0)]), np.array([-np.sin(a1), np.cos(a1)])
-        out += [p0, p0 + kappa * t0, p1 - kappa * t1]
-    return np.array(out) * radius + centre
+    """12 CVs of a closed cubic Bézier circle (four 90° arcs, joints on the diagonals)."""
+    return shapes.oval(centre, radius, radius)
 
 
 def rotate(points: np.ndarray, degrees: float, centre: np.ndarray = CENTRE) -> np.ndarray:
-    """Rotate points about ``centre``."""
-    a = np.radians(degrees)
-    m = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
-    return (points - centre) @ m.T + centre
+    """Rotate points about ``centre`` (default :data:`CENTRE`)."""
+    return shapes.rotate(points, degrees, centre)
 
 
 def at(basis: CurveBasis, cvs: np.ndarray, u: float, order: int = 0) -> np.ndarray:
@@ -57,15 +48,7 @@ def at(basis: CurveBasis, cvs: np.ndarray, u: float, order: int = 0) -> np.ndarr
 
 def nose_on(head: np.ndarray, u: float, sigma: float = SIGMA) -> np.ndarray:
     """Nose CVs attached to ``head`` at ``u``: nose(0) = head(u), nose'(0) = σ head'(u)."""
-    p, d = at(HEAD, head, u), at(HEAD, head, u, 1)
-    tangent = d / np.linalg.norm(d)
-    normal = np.array([tangent[1], -tangent[0]])
-    if np.dot(normal, p - head.mean(axis=0)) < 0:
-        normal = -normal
-    nose = p + NOSE_LOCAL[:, :1] * tangent + NOSE_LOCAL[:, 1:] * normal
-    nose[0] = p
-    nose[1] = p + sigma * d / 3.0  # a cubic Bézier's start derivative is 3 (P1 - P0)
-    return nose
+    return shapes.attached(head, u, NOSE_LOCAL, sigma)
 
 
 def keys(cvs_by_time: dict[float, np.ndarray], params: dict[float, dict[str, float]] | None = None) -> list:
