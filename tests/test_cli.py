@@ -393,6 +393,116 @@ def test_validate_reports_every_problem_of_every_file(tmp_path: Path) -> None:
     ]
 
 
+@pytest.fixture
+def two_mickeys(tmp_path: Path) -> tuple[Path, Path]:
+    """samples/mickey.yaml (one constraint violated) and a copy without it (all guaranteed)."""
+    text = (ROOT / "samples" / "mickey.yaml").read_text(encoding="utf-8")
+    area = "  - {name: head-area, kind: area, curve: head}\n"
+    assert area in text
+    violated, guaranteed = tmp_path / "violated.yaml", tmp_path / "guaranteed.yaml"
+    violated.write_text(text, encoding="utf-8")
+    guaranteed.write_text(text.replace(area, ""), encoding="utf-8")
+    return violated, guaranteed
+
+
+def test_validate_quiet_prints_only_the_failing_files_tables(two_mickeys: tuple[Path, Path]) -> None:
+    violated, guaranteed = two_mickeys
+    result = invoke("validate", "-q", violated, guaranteed, guaranteed)
+    assert result.exit_code == 1
+    lines = result.stdout.splitlines()
+    assert lines[0].startswith(f"{violated}: 2 constraints: ")
+    assert not [line for line in lines if line.startswith(str(guaranteed))], result.stdout
+    assert invoke("validate", "-q", guaranteed, violated).stdout == result.stdout
+
+
+def test_validate_json_is_one_document_whatever_the_number_of_files(tiny: Path, tmp_path: Path) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(TINY.replace("frames: [0, 8]", "frames: [0, 8], fps: .nan"), encoding="utf-8")
+    one = invoke("validate", "--json", tiny)
+    assert one.exit_code == 0
+    (entry,) = json.loads(one.stdout)["files"]
+    assert list(entry) == ["file", "valid", "errors", "report"]
+    assert (entry["file"], entry["valid"], entry["errors"]) == (str(tiny), True, [])
+    assert entry["report"]["scene"] == str(tiny)
+
+    several = invoke("validate", "--json", tiny, bad, tiny)
+    assert several.exit_code == 2
+    files = json.loads(several.stdout)["files"]
+    assert [(f["file"], f["valid"]) for f in files] == [
+        (str(tiny), True),
+        (str(bad), False),
+        (str(tiny), True),
+    ]
+    assert files[0] == files[2] == entry
+    assert files[1] == {
+        "file": str(bad),
+        "valid": False,
+        "errors": [
+            {
+                "file": str(bad),
+                "line": 3,
+                "column": 31,
+                "field": "timing.fps",
+                "message": "expected a finite number, got nan",
+            }
+        ],
+        "report": None,
+    }
+    assert several.stderr.splitlines() == [f"{bad}:3:31: timing.fps: expected a finite number, got nan"]
+    assert invoke("validate", "--json", tiny, bad, tiny).stdout == several.stdout  # deterministic
+
+    alone = invoke("validate", "--json", bad)
+    assert alone.exit_code == 2
+    assert json.loads(alone.stdout)["files"] == [files[1]]
+
+
+def test_validate_json_holds_errors_that_have_no_place_in_the_file(tiny: Path) -> None:
+    result = invoke("validate", "--json", "--limit", "frames=4", tiny)
+    assert result.exit_code == 2
+    (entry,) = json.loads(result.stdout)["files"]
+    assert entry["valid"] is False and entry["report"] is None
+    (error,) = entry["errors"]
+    assert (error["file"], error["line"], error["column"], error["field"]) == (str(tiny), None, None, None)
+    assert "--limit frames=N" in error["message"]
+
+
+@pytest.mark.parametrize(
+    ("frames", "used"), [("5:60", "5:8"), ("-3:2", "0:2"), (":60", "0:8"), ("-1:", "0:8")]
+)
+def test_frames_reaching_past_the_scene_warn(tiny: Path, tmp_path: Path, frames: str, used: str) -> None:
+    warning = f"--frames {frames} reaches past the scene's range 0:8; "
+    result = invoke(tiny, "-o", tmp_path / "out", "--frames", frames, "-q")
+    assert result.exit_code == 0
+    assert result.stderr.splitlines() == [f"warning: {warning}rendering frames {used}"]
+    checked = invoke("validate", "-q", "--frames", frames, tiny)
+    assert checked.exit_code == 0
+    assert checked.stderr.splitlines() == [f"warning: {tiny}: {warning}measuring frames {used}"]
+
+
+@pytest.mark.parametrize("frames", ["0:8", "3:5", ":2", "7:", "4"])
+def test_frames_inside_the_scene_do_not_warn(tiny: Path, tmp_path: Path, frames: str) -> None:
+    assert invoke(tiny, "-o", tmp_path / "out", "--frames", frames, "-q").stderr == ""
+    assert invoke("validate", "-q", "--frames", frames, tiny).stderr == ""
+
+
+@pytest.mark.parametrize("frames", ["20:30", "5:3", "a:b", "1:x", "-9:-1"])
+@pytest.mark.parametrize("command", ["render", "validate"])
+def test_every_frames_error_names_the_option(tiny: Path, tmp_path: Path, command: str, frames: str) -> None:
+    out = tmp_path / "out"
+    args = ["render", tiny, "-o", out] if command == "render" else ["validate", tiny]
+    result = invoke(*args, "--frames", frames)
+    assert result.exit_code == 2
+    no_traceback(result)
+    assert "--frames" in result.stderr, result.stderr
+    assert not out.exists()
+
+
+def test_an_empty_shard_names_the_option(tiny: Path, tmp_path: Path) -> None:
+    result = invoke(tiny, "-o", tmp_path / "out", "--shard", "1/10")
+    assert result.exit_code == 2
+    assert "Invalid value for --shard: shard 1/10 has no frames" in result.stderr
+
+
 def test_validate_needs_a_file() -> None:
     result = invoke("validate")
     assert result.exit_code == 2

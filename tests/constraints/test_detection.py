@@ -274,7 +274,7 @@ def test_samples_option_reaches_the_checker(samples: int, monkeypatch: pytest.Mo
     out = CliRunner().invoke(main, ["validate", "--samples", str(samples), "--json", str(path)])
     assert out.exit_code == 0, out.output
     assert seen == [samples * 48]
-    assert json.loads(out.stdout)["samples"] == samples
+    assert json.loads(out.stdout)["files"][0]["report"]["samples"] == samples
 
 
 # --- composite kinds --------------------------------------------------------------------

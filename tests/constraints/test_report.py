@@ -129,7 +129,7 @@ def test_validate_json_equals_the_rendered_report(rendered: tuple[Path, Path, An
     scene, out, _ = rendered
     res = run("validate", "--json", str(scene))
     assert res.exit_code == 1
-    assert res.stdout == (out / "report.json").read_text()
+    assert json.loads(res.stdout)["files"][0]["report"] == json.loads((out / "report.json").read_text())
 
 
 def test_validate_json_lists_several_scenes(tmp_path: Path) -> None:
@@ -137,7 +137,7 @@ def test_validate_json_lists_several_scenes(tmp_path: Path) -> None:
     b = write(tmp_path, SCENES["observed"](), "b.yaml")
     res = run("validate", "--json", str(a), str(b))
     assert res.exit_code == 0
-    listed = json.loads(res.stdout)
+    listed = [f["report"] for f in json.loads(res.stdout)["files"]]
     assert [r["scene"] for r in listed] == [str(a), str(b)]
     assert [r["summary"]["observed"] for r in listed] == [0, 1]
 

@@ -67,7 +67,7 @@ def write(tmp_path: Path, text: str, name: str = "scene.yaml") -> Path:
 def report(path: Path) -> dict[str, Any]:
     result = invoke("validate", path, "--json")
     assert result.exit_code in (0, 1), result.stderr
-    return json.loads(result.stdout)
+    return json.loads(result.stdout)["files"][0]["report"]
 
 
 def part(rep: dict[str, Any], name: str) -> dict[str, Any]:
