@@ -136,32 +136,6 @@ def _limits(items: tuple[str, ...]) -> Any:
         raise click.BadParameter(str(err), param_hint="--limit") from None
 
 
-def _check_frames(span: tuple[int, int], limits: Any) -> None:
-    """Refuse more frames than the limit before any array of them is made."""
-    from .limits import exceeded
-
-    frames = span[1] - span[0] + 1
-    if frames > limits.frames:
-        raise InbetweenError(exceeded("frames", frames, limits.frames, "frames"))
-
-
-def _check_work(job: Any, scene: Any, limits: Any, formats: tuple[str, ...] = ()) -> None:
-    """Refuse a render that asks for more frames, CV evaluations or pixels than the limits."""
-    from .limits import exceeded
-
-    frames = int(job.frames.shape[0])
-    cvs = sum(len(c.keys[0].cvs) for c in scene.curves.values())
-    if frames > limits.frames:
-        raise InbetweenError(exceeded("frames", frames, limits.frames, "frames"))
-    pixels = scene.canvas.width * scene.canvas.height
-    if "png" in formats and pixels > limits.pixels:
-        what = f"pixels in a PNG frame ({scene.canvas.width:,} × {scene.canvas.height:,})"
-        raise InbetweenError(exceeded(what, pixels, limits.pixels, "pixels"))
-    if frames * cvs > limits.work:
-        what = f"CV evaluations ({frames:,} frames × {cvs:,} CVs)"
-        raise InbetweenError(exceeded(what, frames * cvs, limits.work, "work"))
-
-
 def _shard_option(value: str | None) -> tuple[int, int] | None:
     if value is None:
         return None
@@ -280,9 +254,7 @@ def render(
             raise click.BadParameter(
                 f"{frames!r} selects no frame of the scene's range {lo}:{hi}", param_hint="--frames"
             )
-        _check_frames(span, limits)
-        job = plan(loaded.scene, first, last, formats, shard_k_n)
-        _check_work(job, loaded.scene, limits, formats)
+        job = plan(loaded.scene, first, last, formats, shard_k_n, limits)
         if job.frames.shape[0] == 0:
             raise click.BadParameter(
                 f"shard {shard} has no frames: there are fewer frames than shards", param_hint="--shard"
@@ -392,9 +364,7 @@ def validate(
             if span is None:
                 lo, hi = loaded.scene.timing.frames
                 raise InbetweenError(f"--frames {frames!r} selects no frame of the scene's range {lo}:{hi}")
-            _check_frames(span, limits)
-            job = plan(loaded.scene, first, last)
-            _check_work(job, loaded.scene, limits)
+            job = plan(loaded.scene, first, last, (), limits=limits)
         except SceneError as err:
             invalid = True
             for problem in err.problems:

@@ -1,5 +1,10 @@
 """Resource limits: a scene that asks for more than these is refused before work starts.
 
+The scene's own size (file size, values, depth, CVs, keys) is checked where it is read
+(:func:`~inbetween_cli.scene.load.read_scene`); frames, work and pixels where the job
+is planned (:func:`~inbetween_cli.pipeline.plan`), so a Python caller of the render
+gets them too. Either raises an :class:`~inbetween_cli.errors.InbetweenError`.
+
 Each limit can be raised for a big job with ``--limit NAME=N`` (repeatable):
 
 ============  ===========  ==========================================================
@@ -20,6 +25,12 @@ pixels        100,000,000  pixels of one PNG frame: canvas width × height
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
+
+from .errors import InbetweenError
+
+
+class LimitExceeded(InbetweenError):
+    """A job asks for more than a resource limit allows (the message names the limit)."""
 
 
 @dataclass(frozen=True)

@@ -10,6 +10,7 @@ import dataclasses
 import multiprocessing
 import os
 import signal
+import sys
 import time
 from collections import deque
 from collections.abc import Callable, Iterator
@@ -23,6 +24,7 @@ from . import __version__
 from .constraints.check import Checker, ConstraintResult
 from .constraints.parts import expand
 from .errors import RenderError
+from .limits import DEFAULT, LimitExceeded, Limits, exceeded
 from .outfolder.atomic import write_atomic
 from .outfolder.manifest import OutputFolder, sha256
 from .render.build import FrameBuilder
@@ -61,14 +63,56 @@ def shard_slice(count: int, shard: tuple[int, int]) -> slice:
     return slice((k - 1) * count // n, k * count // n)
 
 
+def check_limits(scene: Scene, selected: int, frames: int, formats: tuple[str, ...], limits: Limits) -> None:
+    """Refuse a job over ``limits``: ``selected`` frames asked for, ``frames`` of them in this job.
+
+    Raises
+    ------
+    LimitExceeded
+        More frames than ``limits.frames`` selected, a PNG frame of more pixels than
+        ``limits.pixels`` (only when ``formats`` holds ``png``), or more CV evaluations
+        (``frames`` × CVs of one frame) than ``limits.work``.
+    """
+    if selected > limits.frames:
+        raise LimitExceeded(exceeded("frames", selected, limits.frames, "frames"))
+    pixels = scene.canvas.width * scene.canvas.height
+    if "png" in formats and pixels > limits.pixels:
+        what = f"pixels in a PNG frame ({scene.canvas.width:,} × {scene.canvas.height:,})"
+        raise LimitExceeded(exceeded(what, pixels, limits.pixels, "pixels"))
+    cvs = sum(len(c.keys[0].cvs) for c in scene.curves.values())
+    if frames * cvs > limits.work:
+        what = f"CV evaluations ({frames:,} frames × {cvs:,} CVs)"
+        raise LimitExceeded(exceeded(what, frames * cvs, limits.work, "work"))
+
+
 def plan(
     scene: Scene,
     first: int | None = None,
     last: int | None = None,
     formats: tuple[str, ...] = FORMATS,
     shard: tuple[int, int] | None = None,
+    limits: Limits = DEFAULT,
 ) -> RenderPlan:
-    """Frames ``first..last`` of the scene's range (inclusive) in ``formats``, or one shard of them."""
+    """Frames ``first..last`` of the scene's range (inclusive) in ``formats``, or one shard of them.
+
+    ``formats`` is ``()`` for a job that only measures (``validate``). The resource
+    limits are enforced here, before any array of frames is made, so every caller of
+    the render gets them.
+
+    Raises
+    ------
+    LimitExceeded
+        The job asks for more than ``limits`` allow (see :func:`check_limits`).
+    """
+    lo, hi = scene.timing.frames
+    lo = lo if first is None else max(lo, first)
+    hi = hi if last is None else min(hi, last)
+    selected = max(0, hi - lo + 1)
+    count = selected
+    if shard is not None:
+        part = shard_slice(selected, shard)
+        count = part.stop - part.start
+    check_limits(scene, selected, count, formats, limits)
     frames = frame_numbers(scene.timing, first, last)
     if shard is not None:
         frames = frames[shard_slice(frames.shape[0], shard)]
@@ -159,12 +203,19 @@ def _init_worker(state: tuple[FrameBuilder, RenderPlan, dict[int, tuple[Marker, 
 
 
 def _trimmer() -> Callable[[int], int] | None:
-    """The C library's ``malloc_trim`` (glibc), or ``None`` where it has none."""
-    import ctypes
+    """The C library's ``malloc_trim`` (glibc), or ``None`` where it has none.
 
+    Only Linux has glibc; elsewhere (and on musl) there is nothing to call. On Windows
+    ``ctypes.CDLL(None)`` raises ``TypeError``; on macOS the C library has no
+    ``malloc_trim``; a Python without ctypes raises ``ImportError``.
+    """
+    if not sys.platform.startswith("linux"):
+        return None
     try:
+        import ctypes
+
         return ctypes.CDLL(None).malloc_trim  # type: ignore[no-any-return]
-    except (OSError, AttributeError):  # pragma: no cover - not glibc
+    except (ImportError, OSError, AttributeError, TypeError):
         return None
 
 
@@ -222,6 +273,22 @@ def _worker_block(block: NDArray[np.int64]) -> list[tuple[str, str]]:
     return _render_block(builder, job, markers, out_dir, block)
 
 
+def start_method() -> str:
+    """How worker processes start: ``fork`` only on Linux before Python 3.14, else safely.
+
+    ``fork`` is the fastest (the workers share the parent's compiled scene) and is safe
+    on Linux for this single-threaded parent. macOS forbids forking a process that may
+    have used system frameworks (Python defaults to ``spawn`` there), and Python 3.14
+    stops defaulting to ``fork`` for the same reason: there ``forkserver`` is used where
+    the system has it, else ``spawn`` (Windows). Workers receive their state by
+    pickling under those, and write the same bytes.
+    """
+    methods = multiprocessing.get_all_start_methods()
+    if sys.platform.startswith("linux") and sys.version_info < (3, 14) and "fork" in methods:
+        return "fork"
+    return "forkserver" if "forkserver" in methods else "spawn"
+
+
 def _blocks_in_order(
     state: tuple[FrameBuilder, RenderPlan, dict[int, tuple[Marker, ...]] | None, str],
     blocks: list[NDArray[np.int64]],
@@ -235,8 +302,7 @@ def _blocks_in_order(
         for block in blocks:
             yield _render_block(*state, block)
         return
-    methods = multiprocessing.get_all_start_methods()
-    context = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+    context = multiprocessing.get_context(start_method())
     with ProcessPoolExecutor(jobs, mp_context=context, initializer=_init_worker, initargs=(state,)) as pool:
         pending: deque[Future[list[tuple[str, str]]]] = deque()
         try:

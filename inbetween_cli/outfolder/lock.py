@@ -167,16 +167,15 @@ class FolderLock:
             return
         _HELD.discard(fd)
         try:
-            if os.name == "posix":
+            if os.name == "posix":  # removed while held: see the module docstring
                 try:
                     os.unlink(self.path)
                 except OSError:
                     pass
-            else:  # pragma: no cover - Windows: an open file cannot be removed
-                _unlock(fd)
+            _unlock(fd)
         finally:
             os.close(fd)
-        if os.name != "posix":  # pragma: no cover
+        if os.name != "posix":  # pragma: no cover - Windows cannot remove an open file
             try:
                 os.unlink(self.path)
             except OSError:
