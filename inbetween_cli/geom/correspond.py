@@ -1,0 +1,672 @@
+"""Make the keys of one curve compatible: same CV count, corresponding starts and directions.
+
+Keys drawn by hand have different segment counts, start points and directions.
+:func:`correspond` refines every key by exact subdivision (:mod:`.refine`), so each key's
+drawing is unchanged, and chooses, for closed curves, the start joint and the direction
+that make neighbouring keys correspond. What is done to key ``k`` is one matrix
+``A_k`` with ``refined_k = A_k @ keys[k]``: a linear map of that key's CVs.
+
+The rules (also stated in :func:`correspond`):
+
+1. **Direction and start** (before refinement, key ``0`` fixed, key ``k`` aligned to the
+   aligned key ``k - 1``). Both keys are resampled at ``M`` points evenly spaced in arc
+   length from their starts, and the candidate with the smallest sum of squared
+   distances between corresponding samples wins; ties go to the smaller shift, then to
+   the drawn direction.
+
+   - Closed curves: every joint of key ``k`` in both directions is a candidate start.
+     When key ``k`` has fewer segments than the most detailed key it has to be split
+     anyway, so any of ``M`` evenly spaced arc-length positions is a candidate too;
+     such a start is split off (exactly) only when it beats the best existing joint by
+     more than :data:`NEW_START_GAIN` of that joint's cost.
+   - Open curves: key ``k`` is reversed only when its reversed cost is below
+     ``reverse_ratio`` (default :data:`OPEN_REVERSE_RATIO`) times its drawn cost: a
+     stroke drawn the other way round, not a stroke that merely turned.
+
+2. **Where to split** (Bézier and polyline). Let ``S`` be the largest segment count; a
+   key with fewer segments is matched against the nearest key (in key order, the earlier
+   on a tie) that has ``S``. Joints are placed by relative arc length: each existing joint
+   of the key is paired, in order, with one joint of the reference so that the sum of
+   squared differences of their relative arc-length positions is least (dynamic
+   programming); every unpaired reference joint becomes a new joint of the key, placed in
+   the key's segment between the paired neighbours at the same proportion of arc length
+   as in the reference. So two keys that both have a joint at a corner keep those
+   corners together, and a key of two segments opposite one of four whose joints are at
+   arc-length quarters is split at its own arc-length quarters.
+
+3. **B-splines** have one knot vector for all keys. Open ones are first rewritten with
+   clamped ends (exact, :func:`.refine.clamp_matrix`), their domain mapped to ``[0, 1]``,
+   and every key gets the knots of every other (the union, with multiplicities) by Boehm
+   insertion: the common knot vector is explicit. Closed (periodic uniform) B-splines can
+   keep uniform knots only when every segment is split into the same whole number of
+   parts, so all keys are refined to the least common multiple of their counts (refused
+   when that is more than :data:`MAX_PERIODIC_GROWTH` times the largest count), then
+   aligned over their joints.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from math import lcm
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import bspline, refine
+from .basis import BASES, CurveBasis
+
+Array = NDArray[np.float64]
+
+#: Arc-length samples per segment for the arc-length tables (chords of ``1/64`` of a
+#: segment: the relative error of a cubic's arc length is ``O(64^-2)``, ample to place
+#: joints; exactness of the refinement does not depend on it).
+ARC_SAMPLES = 64
+#: Samples compared between neighbouring keys: ``16`` per segment of the most detailed
+#: key, within these bounds.
+MATCH_SAMPLES = (64, 1024)
+#: An open key is reversed when its reversed cost is below this fraction of its cost.
+OPEN_REVERSE_RATIO = 0.5
+#: A closed key's start moves off its joints only when that lowers the cost by this fraction.
+NEW_START_GAIN = 0.01
+#: Closed B-splines: the common segment count is at most this times the largest count.
+MAX_PERIODIC_GROWTH = 4
+
+
+@dataclass(frozen=True, eq=False)
+class KeyChange:
+    """What :func:`correspond` did to one key.
+
+    Attributes
+    ----------
+    segments_before, segments_after : int
+    shift : int
+        Closed curves: the joint (segment index) of the key as given where the result
+        starts; when a new start was split off, the segment that was split. 0 for open
+        curves.
+    start : float
+        The parameter ``u`` of the key as given where the result starts (``shift`` unless
+        a new start was split off; for a reversed open curve, ``segments_before``).
+    reversed : bool
+        The result runs the other way round.
+    joints : tuple of float
+        For each segment of the result, the parameter ``u`` of the key as given where it
+        starts (length ``segments_after``).
+    matrix : ndarray, shape (n_after, n_before)
+        The result's CVs are ``matrix @ key``.
+    """
+
+    segments_before: int
+    segments_after: int
+    shift: int
+    start: float
+    reversed: bool
+    joints: tuple[float, ...]
+    matrix: Array
+
+    @property
+    def added(self) -> tuple[float, ...]:
+        """Parameters ``u`` of the key as given where new joints were split in."""
+        return tuple(u for u in self.joints if u != round(u))
+
+    @property
+    def changed(self) -> bool:
+        """Anything other than the identity was done."""
+        return bool(
+            self.segments_after != self.segments_before or self.shift or self.reversed or self.start != 0.0
+        )
+
+    def describe(self) -> str:
+        """A short summary such as ``"3 -> 4 segments, starts at joint 1, reversed"``."""
+        parts = [f"{self.segments_before} -> {self.segments_after} segments"]
+        if self.start != self.shift:
+            parts.append(f"starts at u={self.start:.6g} (split off)")
+        elif self.shift:
+            parts.append(f"starts at joint {self.shift}")
+        if self.reversed:
+            parts.append("reversed")
+        return ", ".join(parts)
+
+
+@dataclass(frozen=True, eq=False)
+class Correspondence:
+    """Compatible keys of one curve.
+
+    Attributes
+    ----------
+    keys : tuple of ndarray, each shape (n, dim)
+        The refined keys, all with the same shape.
+    knots : tuple of float, optional
+        The common explicit knot vector (length ``n + degree + 1``) of an open
+        B-spline; ``None`` otherwise (closed B-splines keep uniform periodic knots).
+    changes : tuple of KeyChange
+        Per key, what was done.
+    """
+
+    keys: tuple[Array, ...]
+    knots: tuple[float, ...] | None
+    changes: tuple[KeyChange, ...]
+
+    @property
+    def count(self) -> int:
+        """CVs per key."""
+        return int(self.keys[0].shape[0])
+
+    def basis(self, kind: str, degree: int, closed: bool) -> CurveBasis:
+        """The common spatial basis of the refined keys."""
+        return CurveBasis(kind, degree, self.count, closed, self.knots)
+
+
+# ----------------------------------------------------------------------- one key's state
+
+
+@dataclass
+class _Key:
+    """A key being worked on: current CVs, map from the input, segment intervals."""
+
+    cvs: Array
+    matrix: Array
+    # per current segment, (u0, u1) in the key as given
+    intervals: list[tuple[float, float]]
+    knots: Array | None = None
+    shift: int = 0
+    start: float = 0.0
+    reversed: bool = False
+
+    def permute(self, idx: NDArray[np.int64]) -> None:
+        self.cvs = self.cvs[idx]
+        self.matrix = self.matrix[idx]
+
+    def apply(self, mat: Array) -> None:
+        self.cvs = mat @ self.cvs
+        self.matrix = mat @ self.matrix
+
+
+def _basis(kind: str, degree: int, count: int, closed: bool, knots: Array | None) -> CurveBasis:
+    return CurveBasis(kind, degree, count, closed, None if knots is None else tuple(knots.tolist()))
+
+
+def _arc_table(basis: CurveBasis, cvs: Array) -> tuple[Array, Array]:
+    """Dense samples: parameters ``u`` and cumulative arc length (chords).
+
+    Returns
+    -------
+    u : ndarray, shape (S q + 1,)
+    cum : ndarray, shape (S q + 1,)
+    """
+    segs = basis.segments
+    u = np.linspace(0.0, float(segs), segs * ARC_SAMPLES + 1)
+    seg = np.minimum(np.arange(u.shape[0]) // ARC_SAMPLES, segs - 1)
+    pts = basis.matrix(seg, u - seg) @ cvs
+    steps = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    return u, np.concatenate([[0.0], np.cumsum(steps)])
+
+
+def _fractions(cum: Array, segs: int) -> Array:
+    """Relative arc length at each joint ``0..S`` (parameter fractions if degenerate)."""
+    total = cum[-1]
+    at = cum[::ARC_SAMPLES]
+    if not total > 0:
+        return np.arange(segs + 1) / segs
+    return at / total
+
+
+def _resample(basis: CurveBasis, cvs: Array, phi: Array) -> Array:
+    """Points at relative arc lengths ``phi`` (wrapped for closed curves), shape (m, dim)."""
+    u, cum = _arc_table(basis, cvs)
+    total = cum[-1]
+    frac = cum / total if total > 0 else u / u[-1]
+    if basis.closed:
+        phi = np.mod(phi, 1.0)
+    uu = np.interp(np.clip(phi, 0.0, 1.0), frac, u)
+    return basis.at(uu) @ cvs
+
+
+def _match_count(segments: int) -> int:
+    lo, hi = MATCH_SAMPLES
+    return int(min(max(16 * segments, lo), hi))
+
+
+# ----------------------------------------------------------------------- alignment
+
+
+def _closed_candidates(
+    kind: str, degree: int, key: _Key, target: Array, m: int, may_split: bool, knots: Array | None
+) -> tuple[float, int, bool, float | None]:
+    """Best (cost, joint, reversed, split fraction) of a closed key against ``target``."""
+    basis = _basis(kind, degree, key.cvs.shape[0], True, knots)
+    u, cum = _arc_table(basis, key.cvs)
+    total = cum[-1]
+    frac = cum / total if total > 0 else u / u[-1]
+    pts = basis.at(u) @ key.cvs
+    segs = basis.segments
+    joints = frac[::ARC_SAMPLES][:segs]
+    step = np.arange(m) / m
+
+    def cost(offset: float, rev: bool) -> float:
+        phi = np.mod(offset - step if rev else offset + step, 1.0)
+        at = np.stack([np.interp(phi, frac, pts[:, c]) for c in range(pts.shape[1])], axis=1)
+        return float(np.sum((at - target) ** 2))
+
+    best = (np.inf, 0, False)
+    for j in range(segs):
+        for rev in (False, True):
+            c = cost(float(joints[j]), rev)
+            if c < best[0]:
+                best = (c, j, rev)
+    if not may_split:
+        return best[0], best[1], best[2], None
+    free = (np.inf, 0.0, False)
+    for off in step:
+        for rev in (False, True):
+            c = cost(float(off), rev)
+            if c < free[0]:
+                free = (c, float(off), rev)
+    if free[0] < best[0] * (1.0 - NEW_START_GAIN):
+        return free[0], -1, free[2], free[1]
+    return best[0], best[1], best[2], None
+
+
+def _rotate_closed(kind: str, degree: int, key: _Key, joint: int, rev: bool) -> None:
+    """Start a closed key at ``joint``, optionally running backwards (an exact permutation)."""
+    n = key.cvs.shape[0]
+    segs = len(key.intervals)
+    i = np.arange(n)
+    if kind == "bspline":
+        # segment i uses CVs i..i+p: forward from joint j is a roll; backwards,
+        # Q_i = P_{j+p-1-i} gives C_Q(x) = C_P(p + 1 + c - x) starting at joint j
+        idx = (joint + degree - 1 - i) % n if rev else (joint + i) % n
+    else:
+        idx = (degree * joint - i) % n if rev else (degree * joint + i) % n
+    key.permute(idx.astype(np.int64))
+    iv = key.intervals
+    if rev:
+        key.intervals = [(iv[(joint - 1 - s) % segs][1], iv[(joint - 1 - s) % segs][0]) for s in range(segs)]
+    else:
+        key.intervals = [iv[(joint + s) % segs] for s in range(segs)]
+
+
+def _reverse_open(kind: str, degree: int, key: _Key) -> None:
+    n = key.cvs.shape[0]
+    key.permute(np.arange(n - 1, -1, -1, dtype=np.int64))
+    key.intervals = [(b, a) for a, b in reversed(key.intervals)]
+    if key.knots is not None:
+        key.knots = 1.0 - key.knots[::-1]
+
+
+def _split_key(degree: int, closed: bool, key: _Key, cuts: dict[int, list[float]]) -> None:
+    """Split Bézier segments of a key (local parameters) and keep the intervals in step."""
+    if not cuts:
+        return
+    key.apply(refine.bezier_refine_matrix(degree, key.cvs.shape[0], closed, cuts))
+    out: list[tuple[float, float]] = []
+    for s, (a, b) in enumerate(key.intervals):
+        bounds = [0.0, *cuts.get(s, []), 1.0]
+        out += [(a + lo * (b - a), a + hi * (b - a)) for lo, hi in zip(bounds[:-1], bounds[1:], strict=True)]
+    key.intervals = out
+
+
+def _align(kind: str, degree: int, closed: bool, keys: list[_Key], most: int, reverse_ratio: float) -> None:
+    """Rule 1: choose start and direction of each key against the aligned previous key."""
+    m = _match_count(most)
+    phi = np.arange(m) / m if closed else np.linspace(0.0, 1.0, m)
+    for k in range(1, len(keys)):
+        prev = keys[k - 1]
+        prev_basis = _basis(kind, degree, prev.cvs.shape[0], closed, prev.knots)
+        target = _resample(prev_basis, prev.cvs, phi)
+        key = keys[k]
+        if closed:
+            may_split = kind != "bspline" and len(key.intervals) < most
+            _, joint, rev, split = _closed_candidates(kind, degree, key, target, m, may_split, key.knots)
+            if split is not None:
+                basis = _basis(kind, degree, key.cvs.shape[0], True, None)
+                u, cum = _arc_table(basis, key.cvs)
+                uu = float(np.interp(split, cum / cum[-1], u))
+                seg = min(int(np.floor(uu)), basis.segments - 1)
+                s = uu - seg
+                if 1e-9 < s < 1.0 - 1e-9:
+                    a, b = key.intervals[seg]
+                    start = a + s * (b - a)
+                    _split_key(degree, True, key, {seg: [s]})
+                    _rotate_closed(kind, degree, key, seg + 1, rev)
+                    key.shift, key.start, key.reversed = seg, start, rev
+                    continue
+                joint = (seg + (1 if s >= 0.5 else 0)) % basis.segments
+            _rotate_closed(kind, degree, key, joint, rev)
+            key.shift, key.start, key.reversed = joint, float(joint), rev
+        else:
+            basis = _basis(kind, degree, key.cvs.shape[0], False, key.knots)
+            fwd = float(np.sum((_resample(basis, key.cvs, phi) - target) ** 2))
+            bwd = float(np.sum((_resample(basis, key.cvs, 1.0 - phi) - target) ** 2))
+            if bwd < reverse_ratio * fwd:
+                _reverse_open(kind, degree, key)
+                key.reversed = True
+                key.start = float(len(key.intervals))
+
+
+# ----------------------------------------------------------------------- refinement
+
+
+def _pair_joints(g: Array, f: Array) -> list[int]:
+    """Order-preserving pairing of ``g`` (m values) with distinct entries of ``f`` (q >= m).
+
+    Minimises ``Σ (f[j_i] - g_i)²`` over strictly increasing ``j``; ties go to the
+    earlier index. Returns the indices ``j``.
+    """
+    m, q = g.shape[0], f.shape[0]
+    if m == 0:
+        return []
+    cost = (g[:, None] - f[None, :]) ** 2
+    dp = np.full((m, q), np.inf)
+    back = np.zeros((m, q), dtype=np.int64)
+    dp[0] = cost[0]
+    for i in range(1, m):
+        best, arg = np.inf, -1
+        for j in range(q):
+            if j >= 1 and dp[i - 1, j - 1] < best:
+                best, arg = dp[i - 1, j - 1], j - 1
+            if arg >= 0:
+                dp[i, j] = cost[i, j] + best
+                back[i, j] = arg
+    j = int(np.argmin(dp[m - 1]))
+    out = [j]
+    for i in range(m - 1, 0, -1):
+        j = int(back[i, j])
+        out.append(j)
+    return out[::-1]
+
+
+def _segment_inverse(basis: CurveBasis, cvs: Array, seg: int, w: Array) -> Array:
+    """Local parameters where segment ``seg`` reaches fractions ``w`` of its arc length."""
+    s = np.linspace(0.0, 1.0, ARC_SAMPLES + 1)
+    pts = basis.matrix(np.full(s.shape[0], seg), s) @ cvs
+    cum = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+    if not cum[-1] > 0:
+        return w
+    return np.interp(w, cum / cum[-1], s)
+
+
+def _plan_splits(kind: str, degree: int, closed: bool, key: _Key, ref_fracs: Array) -> dict[int, list[float]]:
+    """Rule 2: local split parameters per segment of ``key`` to match ``ref_fracs`` (0..1)."""
+    basis = _basis(kind, degree, key.cvs.shape[0], closed, None)
+    segs = basis.segments
+    _, cum = _arc_table(basis, key.cvs)
+    g = _fractions(cum, segs)
+    f = ref_fracs
+    paired = [0, *[1 + j for j in _pair_joints(g[1:-1], f[1:-1])], f.shape[0] - 1]
+    cuts: dict[int, list[float]] = {}
+    for s in range(segs):
+        lo, hi = paired[s], paired[s + 1]
+        if hi - lo < 2:
+            continue
+        inner = f[lo + 1 : hi]
+        width = f[hi] - f[lo]
+        count = hi - lo - 1
+        even = np.arange(1, count + 1) / (count + 1)
+        w = (inner - f[lo]) / width if width > 0 else even
+        loc = _segment_inverse(basis, key.cvs, s, w)
+        gap = 1e-9
+        if loc[0] <= gap or loc[-1] >= 1.0 - gap or np.any(np.diff(loc) <= gap):
+            loc = even
+        cuts[s] = [float(v) for v in loc]
+    return cuts
+
+
+def _reference(counts: list[int], k: int, most: int) -> int:
+    best = None
+    for r, c in enumerate(counts):
+        if c == most and (best is None or abs(r - k) < abs(best - k)):
+            best = r
+    assert best is not None
+    return best
+
+
+# ----------------------------------------------------------------------- entry point
+
+
+def _check_keys(keys: Sequence[Array]) -> list[Array]:
+    if len(keys) == 0:
+        raise ValueError("a curve needs at least one key")
+    out = [np.asarray(k, dtype=np.float64) for k in keys]
+    dims = {a.shape[1] if a.ndim == 2 else -1 for a in out}
+    if len(dims) != 1 or -1 in dims:
+        raise ValueError("every key must be an (n, dim) array with the same dim")
+    for i, a in enumerate(out):
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"key {i} has a coordinate that is not finite")
+    return out
+
+
+def _key_knots(
+    knots: str | Sequence[float] | Sequence[Sequence[float]] | None, i: int, n: int, p: int
+) -> Array:
+    if knots is None or knots == "clamped":
+        return bspline.clamped_knots(n, p)
+    if knots == "uniform":
+        return bspline.uniform_knots(n, p)
+    if isinstance(knots, str):
+        raise ValueError(f"knots must be 'clamped', 'uniform' or a vector, not {knots!r}")
+    seq = list(knots)
+    vec = seq[i] if seq and isinstance(seq[0], Sequence) else seq
+    t = np.asarray(vec, dtype=np.float64)
+    if t.ndim != 1 or t.shape[0] != n + p + 1:
+        raise ValueError(f"key {i}: a degree {p} B-spline with {n} CVs needs {n + p + 1} knots, got {t.size}")
+    if np.any(np.diff(t) < 0) or not np.all(np.isfinite(t)):
+        raise ValueError(f"key {i}: knots must be finite and non-decreasing")
+    if not t[n] > t[p]:
+        raise ValueError(f"key {i}: the knot vector's domain [t_p, t_n] is empty")
+    return t
+
+
+def correspond(
+    keys: Sequence[Array],
+    *,
+    basis: str,
+    degree: int,
+    closed: bool,
+    knots: str | Sequence[float] | Sequence[Sequence[float]] | None = None,
+    align: bool = True,
+    reverse_ratio: float = OPEN_REVERSE_RATIO,
+) -> Correspondence:
+    """Refine and align the keys of one curve so that they all have the same CVs count.
+
+    Keys with fewer segments are refined by exact subdivision (de Casteljau for Bézier and
+    polyline segments, Boehm knot insertion for B-splines), so every key draws exactly
+    what it drew before; closed keys are rotated (cyclic shift of their segments) and
+    possibly reversed so that neighbouring keys correspond, and open keys are reversed
+    when drawn the other way round. The rules:
+
+    1. Start and direction, key ``0`` fixed, key ``k`` against the aligned key ``k - 1``:
+       least sum of squared distances between samples evenly spaced in arc length
+       (``16`` per segment, 64 to 1024); ties go to the smaller shift, then to the drawn
+       direction. Closed: any joint, either way round; a key that must be split anyway
+       may also start at a new point split off where it fits best (only when that lowers
+       the cost by more than 1 %). Open: reversed only when reversing divides the cost by
+       more than ``1 / reverse_ratio``.
+    2. Bézier and polyline splits: against the nearest key with the most segments, the
+       key's joints are paired in order with reference joints at the closest relative
+       arc lengths (least squares); each unpaired reference joint becomes a new joint at
+       the same proportion of arc length between its paired neighbours.
+    3. B-splines: open ones are clamped, mapped to the domain ``[0, 1]`` and given the
+       union of all keys' knots (one explicit knot vector); closed (periodic uniform)
+       ones are split evenly to the least common multiple of the counts.
+
+    Parameters
+    ----------
+    keys : sequence of ndarray, each shape (n_k, dim)
+        The CVs of each key, in key order; counts may differ.
+    basis : {"bezier", "bspline", "polyline"}
+    degree : int
+        Segment degree (1 for a polyline).
+    closed : bool
+    knots : {"clamped", "uniform"} or sequence of float or sequence of sequences, optional
+        Open B-splines: the knot rule of the keys (default clamped), one explicit vector
+        (used by every key, so they must share a count), or one vector per key.
+    align : bool
+        Choose start points and directions (rule 1). Without it the keys keep theirs.
+    reverse_ratio : float
+        Open curves: reverse a key when its reversed cost is below this fraction of its
+        drawn cost (0 never reverses).
+
+    Returns
+    -------
+    Correspondence
+        Refined keys with one shape, the common knot vector of an open B-spline, and per
+        key a :class:`KeyChange` whose ``matrix`` maps the key as given to the result.
+
+    Raises
+    ------
+    ValueError
+        Inconsistent input (counts that fit no curve of this basis, bad knots), or closed
+        B-splines whose common uniform refinement would be too large.
+    """
+    if basis not in BASES:
+        raise ValueError(f"basis must be one of {', '.join(BASES)}, not {basis!r}")
+    if basis == "polyline" and degree != 1:
+        raise ValueError(f"a polyline has degree 1, not {degree}")
+    if degree < 1:
+        raise ValueError(f"degree must be at least 1, got {degree}")
+    arrays = _check_keys(keys)
+    kind = "bezier" if basis == "polyline" else basis
+    if kind == "bspline" and closed:
+        return _correspond_periodic(arrays, degree, align)
+    if kind == "bspline":
+        return _correspond_open_bspline(arrays, degree, knots, align, reverse_ratio)
+    return _correspond_bezier(arrays, degree, closed, align, reverse_ratio)
+
+
+def _start(arrays: list[Array], segs: list[int]) -> list[_Key]:
+    return [
+        _Key(a.copy(), np.eye(a.shape[0]), [(float(s), float(s + 1)) for s in range(n)])
+        for a, n in zip(arrays, segs, strict=True)
+    ]
+
+
+def _finish(
+    keys: list[_Key], before: list[int], knots: tuple[float, ...] | None, closed: bool
+) -> Correspondence:
+    changes = tuple(
+        KeyChange(
+            segments_before=b,
+            segments_after=len(k.intervals),
+            shift=k.shift,
+            start=k.start,
+            reversed=k.reversed,
+            # a closed key's parameter wraps: its end u = S is its start u = 0
+            joints=tuple(float(a % b) if closed else float(a) for a, _ in k.intervals),
+            matrix=k.matrix,
+        )
+        for k, b in zip(keys, before, strict=True)
+    )
+    return Correspondence(tuple(k.cvs for k in keys), knots, changes)
+
+
+def _correspond_bezier(
+    arrays: list[Array], degree: int, closed: bool, align: bool, reverse_ratio: float
+) -> Correspondence:
+    from .bezier import segment_count
+
+    segs = []
+    for i, a in enumerate(arrays):
+        n = a.shape[0]
+        fits = n % degree == 0 if closed else (n - 1) % degree == 0
+        if not fits or n < (2 if closed else degree + 1):
+            form = f"{degree}·S" if closed else f"{degree}·S + 1"
+            raise ValueError(
+                f"key {i}: a {'closed' if closed else 'open'} degree {degree} curve has {form} CVs, not {n}"
+            )
+        segs.append(segment_count(degree, n, closed))
+    before = list(segs)
+    most = max(segs)
+    keys = _start(arrays, segs)
+    if align and len(keys) > 1:
+        _align("bezier", degree, closed, keys, most, reverse_ratio)
+    counts = [len(k.intervals) for k in keys]
+    fracs = []
+    for k in keys:
+        b = _basis("bezier", degree, k.cvs.shape[0], closed, None)
+        fracs.append(_fractions(_arc_table(b, k.cvs)[1], b.segments))
+    for i, key in enumerate(keys):
+        if counts[i] < most:
+            ref = _reference(counts, i, most)
+            _split_key(degree, closed, key, _plan_splits("bezier", degree, closed, key, fracs[ref]))
+    return _finish(keys, before, None, closed)
+
+
+def _correspond_open_bspline(
+    arrays: list[Array],
+    degree: int,
+    knots: str | Sequence[float] | Sequence[Sequence[float]] | None,
+    align: bool,
+    reverse_ratio: float,
+) -> Correspondence:
+    p = degree
+    keys: list[_Key] = []
+    before = []
+    for i, a in enumerate(arrays):
+        n = a.shape[0]
+        if n < p + 1:
+            raise ValueError(f"key {i}: a degree {p} B-spline needs at least {p + 1} CVs, got {n}")
+        t = _key_knots(knots, i, n, p)
+        segs = int(bspline.spans(t, p).shape[0])
+        before.append(segs)
+        tc, clamp = refine.clamp_matrix(t, p)
+        tn = refine.normalise_knots(tc, p)
+        # intervals in the key's own parameter u: span joints are its knot values
+        # one interval (u0, u1) per span, in the key's own parameter u
+        keys.append(_Key(clamp @ a, clamp, [(float(j), float(j + 1)) for j in range(segs)], knots=tn))
+    if align and len(keys) > 1:
+        _align("bspline", p, False, keys, max(before), reverse_ratio)
+    common = refine.merged_knots([k.knots for k in keys if k.knots is not None], p)
+    for key in keys:
+        assert key.knots is not None
+        # the knots as u of the key as given: each old span [j, j+1] maps affinely
+        old = key.knots
+        spans_old = bspline.spans(old, p)
+        add = refine.knots_to_insert(old, common, p)
+        if add:
+            t2, ins = refine.insert_knots_matrix(old, p, add)
+            key.apply(ins)
+            key.knots = t2
+        new_spans = bspline.spans(common, p)
+        joints = []
+        for sp in new_spans:
+            x = common[sp]
+            j = int(np.searchsorted(old[spans_old], x, side="right")) - 1
+            a0, b0 = old[spans_old[j]], old[spans_old[j] + 1]
+            ua, ub = key.intervals[j]
+            joints.append(ua + (x - a0) / (b0 - a0) * (ub - ua))
+        ends = [*joints[1:], key.intervals[-1][1]]
+        key.intervals = list(zip(joints, ends, strict=True))
+    return _finish(keys, before, tuple(common.tolist()), False)
+
+
+def _correspond_periodic(arrays: list[Array], degree: int, align: bool) -> Correspondence:
+    p = degree
+    counts = []
+    for i, a in enumerate(arrays):
+        if a.shape[0] < 2:
+            raise ValueError(f"key {i}: a closed B-spline needs at least 2 CVs, got {a.shape[0]}")
+        counts.append(a.shape[0])
+    target = lcm(*counts)
+    if target > MAX_PERIODIC_GROWTH * max(counts):
+        raise ValueError(
+            "closed B-spline keys with "
+            + ", ".join(str(c) for c in sorted(set(counts)))
+            + f" segments: keeping uniform knots needs {target} segments per key (the least common "
+            f"multiple), more than {MAX_PERIODIC_GROWTH} times the largest count; redraw the keys with "
+            "counts that divide each other, or use a Bézier or an open B-spline"
+        )
+    keys = _start(arrays, counts)
+    for key, n in zip(keys, counts, strict=True):
+        m = target // n
+        if m > 1:
+            key.apply(refine.periodic_refine_matrix(n, p, m))
+            key.intervals = [(j / m, (j + 1) / m) for j in range(target)]
+    if align and len(keys) > 1:
+        _align("bspline", p, True, keys, target, OPEN_REVERSE_RATIO)
+        for key, n in zip(keys, counts, strict=True):
+            # the start in the key as given: a joint, or a point 1/m along a segment
+            key.start = key.intervals[0][0] % n
+            key.shift = int(np.floor(key.start)) % n
+    return _finish(keys, counts, None, True)
