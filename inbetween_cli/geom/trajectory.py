@@ -34,6 +34,7 @@ first key hold the first key, times after the last key hold the last.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -73,6 +74,19 @@ class Track:
         """Per-key parameter ``name`` as an array, zeros when not given."""
         values = getattr(self, name)
         return np.asarray(values if values else [0.0] * len(self.times), dtype=np.float64)
+
+    @cached_property
+    def natural_operator(self) -> Array:
+        """``E`` with ``M = E @ ρ``: the ``natural`` system solved once per track.
+
+        ``A M = R ρ`` (:func:`natural_system`) depends on the key times and end
+        condition only, so it is solved once, here, and every call of
+        :func:`weights` reuses it (thesis eq. 5.11). Shape (K, K), read-only.
+        """
+        a, r = natural_system(np.asarray(self.times, dtype=np.float64), self.ends)
+        e = np.linalg.solve(a, r)
+        e.setflags(write=False)
+        return e
 
     @property
     def linear(self) -> bool:
@@ -186,8 +200,7 @@ def weights(track: Track, t: Array) -> Array:
     if track.method == "natural":
         if k_count == 2 and track.ends == "natural":
             return weights(Track(track.times, "linear", ease_in=track.ease_in, ease_out=track.ease_out), t)
-        a, r = natural_system(times, track.ends)
-        e = np.linalg.solve(a, r)  # M = E @ ρ  (thesis eq. 5.11)
+        e = track.natural_operator  # M = E @ ρ, solved once per track
         h = (times[seg + 1] - times[seg])[:, None]
         b = s[:, None]
         lo = 1.0 - b
@@ -211,7 +224,8 @@ def clamped_tangents(track: Track, keys: Array) -> tuple[Array, Array]:
     Slopes in time units: the average of the neighbouring chord slopes ``δ``, set to
     zero where ``δ`` changes sign (an extremum stays a flat key), scaled by ``1 - τ``
     and then limited to ``3 min(|δ₋|, |δ₊|)`` (Fritsch–Carlson), so no tension makes it
-    overshoot. End keys use the end condition, with the same limit.
+    overshoot. End keys use the end condition, with the same limit; as in ``tcb``, their
+    tangents come from the end condition alone, so their tension has no effect.
 
     Parameters
     ----------
@@ -236,7 +250,7 @@ def clamped_tangents(track: Track, keys: Array) -> tuple[Array, Array]:
     if track.ends == "natural":
         first = (3 * delta[0] - slope[1]) / 2 if keys.shape[0] > 2 else delta[0]
         last = (3 * delta[-1] - slope[-2]) / 2 if keys.shape[0] > 2 else delta[-1]
-        for i, value, chord in ((0, first * scale[0], delta[0]), (-1, last * scale[-1], delta[-1])):
+        for i, value, chord in ((0, first, delta[0]), (-1, last, delta[-1])):
             same = value * chord > 0
             slope[i] = np.where(same, np.minimum(np.abs(value), 3 * np.abs(chord)), 0.0) * np.sign(chord)
     d_out = np.zeros_like(keys)

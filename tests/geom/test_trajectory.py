@@ -415,3 +415,67 @@ def test_two_key_natural_spline_honours_end_condition():
     zv = trajectory.weights(Track((1.0, 3.0), "natural", "zero-velocity"), t)
     smooth = 3 * s**2 - 2 * s**3
     np.testing.assert_allclose(zv, np.stack([1 - smooth, smooth], axis=1), rtol=0, atol=1e-14)
+
+
+def _natural_weights_solving_each_call(track: Track, t: np.ndarray) -> np.ndarray:
+    """The ``natural`` weights as computed before the operator was cached (reference)."""
+    times = np.asarray(track.times, dtype=np.float64)
+    a, r = trajectory.natural_system(times, track.ends)
+    e = np.linalg.solve(a, r)
+    seg, s = trajectory.locate(times, t, track)
+    m = np.arange(t.shape[0])
+    h = (times[seg + 1] - times[seg])[:, None]
+    b = s[:, None]
+    lo = 1.0 - b
+    w = h**2 / 6.0 * ((lo**3 - lo) * e[seg] + (b**3 - b) * e[seg + 1])
+    np.add.at(w, (m, seg), lo[:, 0])
+    np.add.at(w, (m, seg + 1), b[:, 0])
+    return w
+
+
+@pytest.mark.parametrize("ends", ENDS)
+def test_natural_weights_unchanged_by_the_cached_operator(ends):
+    rng = np.random.RandomState(1234)
+    times = tuple(np.cumsum(rng.uniform(0.5, 3.0, 12)).tolist())
+    track = Track(times, "natural", ends, ease_in=tuple(rng.uniform(0, 1, 12)), ease_out=())
+    t = np.linspace(times[0] - 1, times[-1] + 1, 97)
+    np.testing.assert_array_equal(trajectory.weights(track, t), _natural_weights_solving_each_call(track, t))
+
+
+def test_natural_system_is_solved_once_per_track(monkeypatch):
+    calls = []
+    solve = np.linalg.solve
+
+    def counting(a, b):
+        calls.append(a.shape)
+        return solve(a, b)
+
+    monkeypatch.setattr(np.linalg, "solve", counting)
+    track = Track((0.0, 3.0, 4.0, 9.0, 12.0), "natural", "zero-velocity")
+    blocks = [np.linspace(0, 12, 64) + k for k in range(5)]
+    first = [trajectory.weights(track, t) for t in blocks]
+    assert len(calls) == 1
+    again = Track(track.times, "natural", "zero-velocity")  # another track: its own solve
+    trajectory.weights(again, blocks[0])
+    assert len(calls) == 2
+    for t, w in zip(blocks, first, strict=True):
+        np.testing.assert_array_equal(trajectory.weights(track, t), w)
+    assert len(calls) == 2
+    assert not track.natural_operator.flags.writeable
+
+
+@pytest.mark.parametrize("method", ["tcb", "clamped"])
+@pytest.mark.parametrize("ends", ENDS)
+@pytest.mark.parametrize("count", [2, 4])
+def test_end_keys_tension_has_no_effect(method, ends, count):
+    """End keys' tangents come from ``ends`` alone, in ``tcb`` and in ``clamped`` alike."""
+    rng = np.random.RandomState(1234)
+    times = tuple(np.cumsum(rng.uniform(0.5, 3.0, count)).tolist())
+    keys = rng.uniform(-100, 100, (count, 3))
+    t = np.linspace(times[0], times[-1], 41)
+    inner = [0.3] * (count - 2)
+    plain = Track(times, method, ends, tension=tuple([0.0, *inner, 0.0]))
+    tense = Track(times, method, ends, tension=tuple([0.9, *inner, -0.7]))
+    np.testing.assert_array_equal(
+        trajectory.interpolate(tense, keys, t), trajectory.interpolate(plain, keys, t)
+    )
