@@ -131,8 +131,14 @@ def de_casteljau(nodes: Array, s: float) -> Array:
     return pts[0]
 
 
-#: Most line segments per Bézier piece when flattening.
-MAX_FLAT_STEPS = 1024
+#: Most points of one flattened curve (32 MB of coordinates). The step count comes from
+#: the tolerance alone, however large the curve; a curve that would need more points
+#: than this is refused (:class:`FlattenLimitError`) rather than drawn less exactly.
+MAX_FLAT_POINTS = 2_000_000
+
+
+class FlattenLimitError(ValueError):
+    """Flattening within the tolerance would need more than :data:`MAX_FLAT_POINTS` points."""
 
 
 def flatten(pieces: Array, tolerance: float) -> Array:
@@ -141,21 +147,35 @@ def flatten(pieces: Array, tolerance: float) -> Array:
     A chord of a parameter interval of length ``h`` deviates from a ``C²`` curve by at
     most ``h² max|C''| / 8``; for a degree-``d`` Bézier ``max|C''| <= d (d-1)
     max|Δ²b|`` (convex hull of the second-difference polygon). All pieces use the
-    largest step count ``N = ceil(sqrt(d (d-1) max|Δ²b| / (8 tol)))``.
+    largest step count ``N = ceil(sqrt(d (d-1) max|Δ²b| / (8 tol)))``, with no cap, so
+    the bound holds at any size of curve.
 
     Parameters
     ----------
     pieces : ndarray, shape (S, d + 1, 2)
+    tolerance : float
+        Largest distance between the curve and the polyline, in the pieces' units.
 
     Returns
     -------
     ndarray, shape (S N + 1, 2)
+
+    Raises
+    ------
+    FlattenLimitError
+        When ``S N + 1`` exceeds :data:`MAX_FLAT_POINTS` (or the bound is not finite).
     """
     segs, d1, _ = pieces.shape
     d = d1 - 1
     second = np.diff(pieces, n=2, axis=1)
     bound = d * (d - 1) * float(np.max(np.linalg.norm(second, axis=2))) if d > 1 else 0.0
-    steps = int(np.clip(np.ceil(np.sqrt(bound / (8 * tolerance))), 1, MAX_FLAT_STEPS))
+    steps_needed = np.ceil(np.sqrt(bound / (8 * tolerance)))
+    if not np.isfinite(steps_needed) or segs * steps_needed + 1 > MAX_FLAT_POINTS:
+        raise FlattenLimitError(
+            f"flattening {segs} piece(s) of degree {d} within {tolerance:g} units needs "
+            f"{segs * steps_needed + 1:.3g} points, more than {MAX_FLAT_POINTS:,}"
+        )
+    steps = max(int(steps_needed), 1)
     s = np.linspace(0.0, 1.0, steps + 1)[:-1]
     rows = bernstein(d, s)  # (N, d+1)
     body = np.einsum("nd,sdk->snk", rows, pieces).reshape(segs * steps, 2)

@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 
 from ..errors import RenderError
 from ..geom import trajectory
-from ..geom.bezier import flatten
+from ..geom.bezier import FlattenLimitError, flatten
 from ..scene.colors import parse_color
 from ..scene.model import Scene, Style
 from ..timeline import Rig
@@ -128,7 +128,13 @@ class FrameBuilder:
                 kind = plan.kind
                 if kind == "flat":
                     d1 = self.rig.curves[name].basis.degree + 1
-                    pts = flatten(pts.reshape(-1, d1, 2), self.flatness)
+                    try:
+                        pts = flatten(pts.reshape(-1, d1, 2), self.flatness)
+                    except FlattenLimitError as err:
+                        raise RenderError(
+                            f"curve {name!r} at frame {int(number)} is too large to draw within "
+                            f"{self.flatness:g} units: {err}"
+                        ) from None
                     kind = "line"
                 if kind == "line" and plan.closed:
                     pts = pts[:-1]

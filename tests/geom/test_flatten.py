@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from inbetween_cli.geom.basis import CurveBasis
-from inbetween_cli.geom.bezier import MAX_FLAT_STEPS, flatten
+from inbetween_cli.geom.bezier import MAX_FLAT_POINTS, FlattenLimitError, flatten
 from inbetween_cli.render.build import FLATNESS
 
 
@@ -49,7 +49,6 @@ def test_flattened_degree5_bezier_within_tolerance(tolerance, scale):
     poly = flatten(pieces, tolerance)
     steps = (poly.shape[0] - 1) // segments
     assert poly.shape == (segments * steps + 1, 2)
-    assert steps < MAX_FLAT_STEPS  # the bound, not the step cap, decided the count
     # vertices lie on the curve: piece i at s = j / steps, and the last CV at the end
     dense = _dense(pieces, steps)
     on_curve = np.concatenate([dense.reshape(segments, steps + 1, 2)[:, :-1].reshape(-1, 2), pieces[-1, -1:]])
@@ -70,3 +69,26 @@ def test_flattened_degree5_bezier_within_tolerance(tolerance, scale):
 def test_flatten_of_a_straight_piece_is_one_segment():
     line = np.linspace([0.0, 0.0], [10.0, 5.0], 6)[None]  # collinear, evenly spaced CVs
     np.testing.assert_allclose(flatten(line, FLATNESS), [[0.0, 0.0], [10.0, 5.0]], rtol=0, atol=1e-12)
+
+
+def test_huge_curve_stays_within_tolerance():
+    """At 200,000 units the old cap of 1,024 steps per piece was 0.49 units off."""
+    rng = np.random.default_rng(1234)
+    pieces = _degree5_pieces(rng, 2, 200_000.0)
+    poly = flatten(pieces, FLATNESS)
+    steps = (poly.shape[0] - 1) // 2
+    assert steps > 1024
+    # distance of 8 samples inside each chord's interval to that chord (an upper bound
+    # of the distance to the polyline)
+    curve = _dense(pieces, 8 * steps).reshape(2, 8 * steps + 1, 2)[:, :-1].reshape(-1, 8, 2)
+    a, b = poly[:-1][:, None], poly[1:][:, None]
+    lam = np.clip(((curve - a) * (b - a)).sum(axis=2) / ((b - a) ** 2).sum(axis=2), 0.0, 1.0)
+    dist = np.linalg.norm(curve - (a + lam[..., None] * (b - a)), axis=2)
+    assert dist.max() <= FLATNESS
+
+
+def test_flattening_that_needs_too_many_points_is_refused():
+    rng = np.random.default_rng(1234)
+    pieces = _degree5_pieces(rng, 3, 1e12)
+    with pytest.raises(FlattenLimitError, match=f"more than {MAX_FLAT_POINTS:,}"):
+        flatten(pieces, FLATNESS)
