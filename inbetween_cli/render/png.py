@@ -4,10 +4,11 @@ Why aggdraw: measured on this project's machine for 200 filled and stroked cubic
 curves at 1920×1080, Pillow's ImageDraw is aliased (and 4× supersampling costs
 0.7-1.1 s a frame); aggdraw (the AGG rasteriser, a 1 MB wheel) anti-aliases and
 draws cubic Béziers natively in about 48 ms; skia-python is a little faster but a
-50 MB wheel, pycairo needs a system library build. AGG draws into its own buffer
-(no Pillow image is involved). The geometry is the SVG's: the same points, the same
-cubic segments and moves, the same stroke widths, and AGG's miter joins and butt
-caps, which are SVG's defaults.
+50 MB wheel, pycairo needs a system library build. AGG draws into its own buffer,
+which :func:`encode` turns into PNG bytes directly (:func:`draw` wraps it in a Pillow
+image for callers that want one). The geometry is the SVG's: the same points, the
+same cubic segments, the same stroke widths, and AGG's miter joins and butt caps,
+which are SVG's defaults.
 """
 
 from __future__ import annotations
