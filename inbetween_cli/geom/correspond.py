@@ -262,6 +262,15 @@ def _closed_candidates(
             c = cost(float(off), rev)
             if c < free[0]:
                 free = (c, float(off), rev)
+    # refine the grid's best offset by the vertex of the parabola through its neighbours
+    off, rev, h = free[1], free[2], 1.0 / m
+    c0, cm, cp = free[0], cost(off - h, rev), cost(off + h, rev)
+    curv = cm - 2.0 * c0 + cp
+    if curv > 0:
+        shifted = off + 0.5 * h * (cm - cp) / curv
+        c = cost(shifted, rev)
+        if c < c0:
+            free = (c, float(np.mod(shifted, 1.0)), rev)
     if free[0] < best[0] * (1.0 - NEW_START_GAIN):
         return free[0], -1, free[2], free[1]
     return best[0], best[1], best[2], None
@@ -543,7 +552,11 @@ def _start(arrays: list[Array], segs: list[int]) -> list[_Key]:
 
 
 def _finish(
-    keys: list[_Key], before: list[int], knots: tuple[float, ...] | None, closed: bool
+    keys: list[_Key],
+    originals: list[Array],
+    before: list[int],
+    knots: tuple[float, ...] | None,
+    closed: bool,
 ) -> Correspondence:
     changes = tuple(
         KeyChange(
@@ -558,7 +571,9 @@ def _finish(
         )
         for k, b in zip(keys, before, strict=True)
     )
-    return Correspondence(tuple(k.cvs for k in keys), knots, changes)
+    # the result is the matrix applied to the key as given (not the steps' rounding)
+    refined = tuple(np.einsum("ij,jk->ik", c.matrix, a) for c, a in zip(changes, originals, strict=True))
+    return Correspondence(refined, knots, changes)
 
 
 def _correspond_bezier(
@@ -590,7 +605,7 @@ def _correspond_bezier(
         if counts[i] < most:
             ref = _reference(counts, i, most)
             _split_key(degree, closed, key, _plan_splits("bezier", degree, closed, key, fracs[ref]))
-    return _finish(keys, before, None, closed)
+    return _finish(keys, arrays, before, None, closed)
 
 
 def _correspond_open_bspline(
@@ -638,15 +653,17 @@ def _correspond_open_bspline(
             joints.append(ua + (x - a0) / (b0 - a0) * (ub - ua))
         ends = [*joints[1:], key.intervals[-1][1]]
         key.intervals = list(zip(joints, ends, strict=True))
-    return _finish(keys, before, tuple(common.tolist()), False)
+    return _finish(keys, arrays, before, tuple(common.tolist()), False)
 
 
 def _correspond_periodic(arrays: list[Array], degree: int, align: bool) -> Correspondence:
     p = degree
     counts = []
     for i, a in enumerate(arrays):
-        if a.shape[0] < 2:
-            raise ValueError(f"key {i}: a closed B-spline needs at least 2 CVs, got {a.shape[0]}")
+        if a.shape[0] < max(p, 2):
+            raise ValueError(
+                f"key {i}: a closed degree {p} B-spline needs at least {max(p, 2)} CVs, got {a.shape[0]}"
+            )
         counts.append(a.shape[0])
     target = lcm(*counts)
     if target > MAX_PERIODIC_GROWTH * max(counts):
@@ -669,4 +686,4 @@ def _correspond_periodic(arrays: list[Array], degree: int, align: bool) -> Corre
             # the start in the key as given: a joint, or a point 1/m along a segment
             key.start = key.intervals[0][0] % n
             key.shift = int(np.floor(key.start)) % n
-    return _finish(keys, counts, None, True)
+    return _finish(keys, arrays, counts, None, True)
