@@ -369,14 +369,15 @@ def _pair_joints(g: Array, f: Array) -> list[int]:
     dp = np.full((m, q), np.inf)
     back = np.zeros((m, q), dtype=np.int64)
     dp[0] = cost[0]
+    idx = np.arange(q)
     for i in range(1, m):
-        best, arg = np.inf, -1
-        for j in range(q):
-            if j >= 1 and dp[i - 1, j - 1] < best:
-                best, arg = dp[i - 1, j - 1], j - 1
-            if arg >= 0:
-                dp[i, j] = cost[i, j] + best
-                back[i, j] = arg
+        prev = dp[i - 1]
+        run = np.minimum.accumulate(prev)
+        # earliest index attaining the running minimum (ties to the earlier joint)
+        first = prev < np.concatenate([[np.inf], run[:-1]])
+        arg = np.maximum.accumulate(np.where(first, idx, -1))
+        dp[i, 1:] = cost[i, 1:] + run[:-1]
+        back[i, 1:] = arg[:-1]
     j = int(np.argmin(dp[m - 1]))
     out = [j]
     for i in range(m - 1, 0, -1):
@@ -588,7 +589,7 @@ def _correspond_bezier(
         if not fits or n < (2 if closed else degree + 1):
             form = f"{degree}·S" if closed else f"{degree}·S + 1"
             raise ValueError(
-                f"key {i}: a {'closed' if closed else 'open'} degree {degree} curve has {form} CVs, not {n}"
+                f"key {i}: {'a closed' if closed else 'an open'} degree {degree} curve has {form} CVs, not {n}"
             )
         segs.append(segment_count(degree, n, closed))
     before = list(segs)

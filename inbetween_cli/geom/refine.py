@@ -130,7 +130,7 @@ def bezier_refine_matrix(
     if not expected_ok or count < (2 if closed else degree + 1):
         form = f"{degree}·S" if closed else f"{degree}·S + 1"
         raise ValueError(
-            f"a {'closed' if closed else 'open'} degree {degree} curve has {form} CVs, not {count}"
+            f"{'a closed' if closed else 'an open'} degree {degree} curve has {form} CVs, not {count}"
         )
     segments = segment_count(degree, count, closed)
     cuts = _normalise_splits(splits, segments)
@@ -141,7 +141,8 @@ def bezier_refine_matrix(
         for a, b in zip(bounds[:-1], bounds[1:], strict=True):
             sub = subsegment_matrix(degree, a, b)
             block = np.zeros((degree + 1, count))
-            np.add.at(block, (slice(None), cols), sub)
+            for j, c in enumerate(cols.tolist()):
+                block[:, c] += sub[:, j]
             if not closed and not rows:
                 rows.append(block[:1])
             rows.append(block[:degree] if closed else block[1:])
@@ -198,7 +199,8 @@ def elevate_curve_matrix(degree: int, count: int, closed: bool, to: int) -> Arra
     for seg in range(segments):
         cols = (degree * seg + np.arange(degree + 1)) % count
         block = np.zeros((to + 1, count))
-        np.add.at(block, (slice(None), cols), elev)
+        for j, c in enumerate(cols.tolist()):
+            block[:, c] += elev[:, j]
         if not closed and not rows:
             rows.append(block[:1])
         rows.append(block[:to] if closed else block[1:])

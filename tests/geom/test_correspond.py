@@ -297,14 +297,13 @@ def test_open_bspline_uniform_and_explicit_knots():
     a, b = rng.normal(size=(5, 2)), rng.normal(size=(6, 2))
     res = correspond([a, b], basis="bspline", degree=2, closed=False, knots="uniform")
     assert_same_drawing(res, [a, b], "bspline", 2, False, "uniform")
-    vecs = [[0, 0, 0, 0.3, 1, 1, 1, 1][:8], [0, 0, 0, 0.5, 0.7, 2, 2, 2, 2][:9]]
     vecs = [[0, 0, 0, 0.3, 1, 1, 1, 1], [0, 0, 0, 0.5, 0.7, 2, 2, 2, 2]]
     res2 = correspond([a, b], basis="bspline", degree=2, closed=False, knots=vecs)
     assert_same_drawing(res2, [a, b], "bspline", 2, False, vecs)
 
 
 def test_bad_input_is_a_value_error():
-    with pytest.raises(ValueError, match="key 1: a open degree 3 curve has 3·S \\+ 1 CVs, not 5|key 1"):
+    with pytest.raises(ValueError, match="key 1: an open degree 3 curve has 3·S \\+ 1 CVs, not 5"):
         correspond([np.zeros((4, 2)), np.zeros((5, 2))], basis="bezier", degree=3, closed=False)
     with pytest.raises(ValueError, match="polyline has degree 1"):
         correspond([np.zeros((4, 2))], basis="polyline", degree=3, closed=False)
@@ -312,3 +311,20 @@ def test_bad_input_is_a_value_error():
         correspond([np.zeros((4, 2))], basis="bspline", degree=3, closed=False, knots=[0, 1])
     with pytest.raises(ValueError, match="not finite"):
         correspond([np.full((4, 2), np.nan)], basis="bezier", degree=3, closed=False)
+
+
+def test_joint_pairing_is_the_least_squares_order_preserving_choice():
+    from itertools import combinations
+
+    from inbetween_cli.geom.correspond import _pair_joints
+
+    rng = np.random.RandomState(11)
+    for _ in range(200):
+        q = rng.randint(1, 8)
+        m = rng.randint(0, q + 1)
+        f = np.sort(rng.uniform(size=q))
+        g = np.sort(rng.uniform(size=m))
+        got = _pair_joints(g, f)
+        best = min(combinations(range(q), m), key=lambda c: (float(np.sum((f[list(c)] - g) ** 2)), c))
+        assert np.isclose(np.sum((f[got] - g) ** 2), np.sum((f[list(best)] - g) ** 2))
+        assert all(b > a for a, b in zip(got, got[1:], strict=False))
