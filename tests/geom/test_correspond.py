@@ -328,3 +328,12 @@ def test_joint_pairing_is_the_least_squares_order_preserving_choice():
         best = min(combinations(range(q), m), key=lambda c: (float(np.sum((f[list(c)] - g) ** 2)), c))
         assert np.isclose(np.sum((f[got] - g) ** 2), np.sum((f[list(best)] - g) ** 2))
         assert all(b > a for a, b in zip(got, got[1:], strict=False))
+
+
+@pytest.mark.parametrize("closed", [False, True])
+def test_a_key_shrunk_to_a_point_is_refined_by_parameter(closed):
+    keys = [circle(4, 0.0, True), np.zeros((6, 2))] if closed else [line([0, 1, 2, 3.0]), np.zeros((4, 2))]
+    for order in (keys, keys[::-1]):
+        res = correspond(order, basis="bezier", degree=3, closed=closed)
+        assert len({k.shape for k in res.keys}) == 1
+        assert_same_drawing(res, order, "bezier", 3, closed)
