@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from svgelements import Matrix, Viewbox
+from svgelements import Matrix
 
 from ..limits import Limits
 from .model import Curve, DrawingError, Drawings, Key, Style
@@ -155,9 +155,7 @@ def _open(path: Path, limits: Limits, warnings: list[str]) -> _Doc:
         size.append(value)
     doc.width, doc.height = size
     if box is not None:
-        aspect = root.get("preserveAspectRatio")
-        text = Viewbox.viewbox_transform(0.0, 0.0, doc.width, doc.height, *box, aspect)
-        doc.matrix = _from_svgelements(Matrix(text))
+        doc.matrix = _viewbox_matrix(doc.width, doc.height, box, root.get("preserveAspectRatio") or "")
     if root.get("transform") is not None:
         doc.warn(root, "a transform on the root <svg> is ignored")
     for child in root.children:
@@ -168,6 +166,27 @@ def _open(path: Path, limits: Limits, warnings: list[str]) -> _Doc:
             else:
                 doc.background = color[0]
     return doc
+
+
+def _viewbox_matrix(width: float, height: float, box: list[float], aspect: str) -> Matrix23:
+    """The viewport transform of SVG 1.1 §7.8 (``preserveAspectRatio``, default ``xMidYMid meet``)."""
+    vx, vy, vw, vh = box
+    sx, sy = width / vw, height / vh
+    words = aspect.replace("defer", "").split()
+    align = words[0] if words else "xMidYMid"
+    if align != "none":
+        scale = max(sx, sy) if len(words) > 1 and words[1] == "slice" else min(sx, sy)
+        sx = sy = scale
+    tx, ty = -vx * sx, -vy * sy
+    if "xMid" in align:
+        tx += (width - vw * sx) / 2.0
+    elif "xMax" in align:
+        tx += width - vw * sx
+    if "YMid" in align:
+        ty += (height - vh * sy) / 2.0
+    elif "YMax" in align:
+        ty += height - vh * sy
+    return np.array([[sx, 0.0, tx], [0.0, sy, ty]])
 
 
 def _iter(node: Node) -> list[Node]:

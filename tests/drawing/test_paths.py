@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from drawing_helpers import bezier_points
 
 from inbetween_cli.drawing.paths import line_cubic, quad_cubic
@@ -43,11 +42,19 @@ CASES = {
         "m0 0 c1 2 3 4 5 6 s4 4 6 6",
         P(0, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12),
     ),
-    "S after L reflects nothing": ("M0 0 L5 6 S9 10 11 12", "m0 0 l5 6 s4 4 6 6", chain(line((0, 0), (5, 6)), P(5, 6, 5, 6, 9, 10, 11, 12))),
+    "S after L reflects nothing": (
+        "M0 0 L5 6 S9 10 11 12",
+        "m0 0 l5 6 s4 4 6 6",
+        chain(line((0, 0), (5, 6)), P(5, 6, 5, 6, 9, 10, 11, 12)),
+    ),
     "S after T reflects nothing": (
         "M0 0 Q5 0 10 10 T20 20 S30 30 40 40",
         "m0 0 q5 0 10 10 t10 10 s10 10 20 20",
-        chain(quad((0, 0), (5, 0), (10, 10)), quad((10, 10), (15, 20), (20, 20)), P(20, 20, 20, 20, 30, 30, 40, 40)),
+        chain(
+            quad((0, 0), (5, 0), (10, 10)),
+            quad((10, 10), (15, 20), (20, 20)),
+            P(20, 20, 20, 20, 30, 30, 40, 40),
+        ),
     ),
     "Q": ("M0 0 Q10 0 10 10", "m0 0 q10 0 10 10", quad((0, 0), (10, 0), (10, 10))),
     "T after Q reflects": (
@@ -63,7 +70,9 @@ CASES = {
     "T after T chains reflections": (
         "M0 0 Q5 -5 10 0 T20 0 T30 0",
         "m0 0 q5 -5 10 0 t10 0 t10 0",
-        chain(quad((0, 0), (5, -5), (10, 0)), quad((10, 0), (15, 5), (20, 0)), quad((20, 0), (25, -5), (30, 0))),
+        chain(
+            quad((0, 0), (5, -5), (10, 0)), quad((10, 0), (15, 5), (20, 0)), quad((20, 0), (25, -5), (30, 0))
+        ),
     ),
     "second subpath m is relative to the first's end": (
         "M0 0 L10 0 M20 5 L30 5",
