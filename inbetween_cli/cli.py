@@ -469,28 +469,37 @@ def report() -> None:
     "--force", is_flag=True, help="Overwrite report files in the folder that this tool did not write."
 )
 def report_merge(dirs: tuple[str, ...], out_dir: str | None, strict: bool, force: bool) -> None:
-    """Combine the partial reports of shards (DIR/report.json each) into one.
+    """Combine the partial reports of shards into one.
 
-    The result is the report a single run over all their frames writes. Printed to
-    stdout as JSON, or written to OUT with -o. Exit status as for render.
+    Each DIR gives its shards' reports (report.shard-K-of-N.json), or else its
+    report.json; shards may share a folder. All N shards of a job must be there, of
+    the same scene (by content). The result is the report a single run over all their
+    frames writes. Printed to stdout as JSON, or written to OUT with -o (which may be
+    the shards' folder). Exit status as for render.
     """
-    import os
-
     from pydantic import ValidationError
 
     from .outfolder.manifest import OutputFolder, sha256
+    from .pipeline import find_reports
     from .report import Report, merge, to_json, to_markdown
 
     reports = []
     for d in dirs:
-        path = os.path.join(d, "report.json")
         try:
-            with open(path, encoding="utf-8") as fh:
-                reports.append(Report.model_validate_json(fh.read()))
+            paths = find_reports(d)
         except OSError as err:
-            raise click.FileError(path, hint=err.strerror or str(err)) from None
-        except ValidationError as err:
-            raise click.FileError(path, hint=f"not a report.json: {err.errors()[0]['msg']}") from None
+            _fail(InbetweenError(str(err)))
+        for path in paths:
+            try:
+                with open(path, encoding="utf-8") as fh:
+                    reports.append(Report.model_validate_json(fh.read()))
+            except OSError as err:
+                _fail(InbetweenError(f"{path}: {err.strerror or err}"))
+            except ValidationError as err:
+                first = err.errors()[0]
+                loc = ".".join(str(x) for x in first["loc"])
+                where = f"{loc}: " if loc else ""
+                _fail(InbetweenError(f"{path}: not a report of this tool: {where}{first['msg']}"))
     try:
         merged = merge(reports)
     except ValueError as err:
@@ -500,7 +509,7 @@ def report_merge(dirs: tuple[str, ...], out_dir: str | None, strict: bool, force
         click.echo(text, nl=False)
     else:
         try:
-            with OutputFolder(out_dir, sha256(text.encode()), force) as out:
+            with OutputFolder(out_dir, merged.scene_sha256, force) as out:
                 out.claim(["report.json", "report.md"])
                 out.write("report.json", text.encode("utf-8"), sha256(text.encode()))
                 out.write("report.md", to_markdown(merged).encode("utf-8"), sha256(text.encode()))

@@ -9,6 +9,7 @@ from __future__ import annotations
 import dataclasses
 import multiprocessing
 import os
+import re
 import signal
 import sys
 import time
@@ -130,6 +131,46 @@ def encode(frame: Frame, fmt: str) -> bytes:
     return to_png(frame)
 
 
+#: ``report.shard-2-of-3.json``: a shard's partial report, named so shards share a folder.
+SHARD_REPORT = re.compile(r"report\.shard-([1-9][0-9]*)-of-([1-9][0-9]*)\.json")
+
+
+def report_names(shard: tuple[int, int] | None) -> tuple[str, str]:
+    """The report files of a job: ``report.json``/``.md``, or a shard's ``report.shard-K-of-N.*``.
+
+    Each shard's partial report has its own name, so the shards of a job can be
+    rendered one after another into one folder and merged from there.
+    """
+    if shard is None:
+        return "report.json", "report.md"
+    stem = f"report.shard-{shard[0]}-of-{shard[1]}"
+    return f"{stem}.json", f"{stem}.md"
+
+
+def find_reports(folder: str) -> list[str]:
+    """The reports ``report merge`` reads from ``folder``: its shards' if any, else ``report.json``.
+
+    Shard reports come in shard order (``N``, then ``K``). A folder holding shard
+    reports and a ``report.json`` (their merge, written there) gives the shards'.
+
+    Raises
+    ------
+    FileNotFoundError
+        ``folder`` holds neither.
+    """
+    shards = []
+    for name in os.listdir(folder):
+        m = SHARD_REPORT.fullmatch(name)
+        if m:
+            shards.append((int(m[2]), int(m[1]), name))
+    if shards:
+        return [os.path.join(folder, name) for _, _, name in sorted(shards)]
+    path = os.path.join(folder, "report.json")
+    if not os.path.isfile(path):
+        raise FileNotFoundError(f"{folder}: no report.json nor report.shard-K-of-N.json")
+    return [path]
+
+
 #: Extra times measured between consecutive drawings, by default.
 SAMPLES = 3
 
@@ -155,7 +196,16 @@ def check(
     first = int(job.frames[0]) if job.frames.shape[0] else scene.timing.frames[0]
     last = int(job.frames[-1]) if job.frames.shape[0] else scene.timing.frames[1]
     shard = f"{job.shard[0]}/{job.shard[1]}" if job.shard else None
-    return Checked(results, build_report(scene_name, (first, last), samples, results, shard))
+    report = build_report(
+        scene_name,
+        (first, last),
+        samples,
+        results,
+        shard,
+        fps=scene.timing.fps,
+        scene_sha256=scene_hash(scene),
+    )
+    return Checked(results, report)
 
 
 def overlay_markers(results: list[ConstraintResult], job: RenderPlan) -> dict[int, tuple[Marker, ...]]:
@@ -361,9 +411,10 @@ def render(
                 todo.append(i)
         report_files = []
         if report is not None:
+            json_name, md_name = report_names(job.shard)
             report_files = [
-                ("report.json", to_json(report).encode("utf-8")),
-                ("report.md", to_markdown(report).encode("utf-8")),
+                (json_name, to_json(report).encode("utf-8")),
+                (md_name, to_markdown(report).encode("utf-8")),
             ]
         names = [frame_name(int(job.frames[i]), fmt) for i in todo for fmt in job.formats]
         out.claim(names + [n for n, _ in report_files])

@@ -79,10 +79,20 @@ class Report(_Out):
     )
 
     inbetween_report: Literal[1] = 1
-    scene: str
+    scene: str = Field(description="The scene file, as given on the command line.")
+    scene_sha256: str = Field(
+        pattern="^[0-9a-f]{64}$",
+        description="SHA-256 of the scene's content and the tool version: the same scene "
+        "however its path is spelled; `report merge` refuses shards whose hashes differ.",
+    )
     frames: tuple[int, int] = Field(description="First and last frame measured.")
+    fps: float = Field(gt=0, description="Frames per second of the scene (timing.fps).")
     samples: int = Field(description="Extra times measured between consecutive drawings.")
-    shard: str | None = Field(None, description="K/N when this is one shard's partial report.")
+    shard: str | None = Field(
+        None,
+        pattern="^[1-9][0-9]*/[1-9][0-9]*$",
+        description="K/N when this is the partial report of shard K of N.",
+    )
     summary: Summary
     constraints: list[ConstraintReport]
 
@@ -120,8 +130,11 @@ def build_report(
     samples: int,
     results: list[ConstraintResult],
     shard: str | None = None,
+    *,
+    fps: float,
+    scene_sha256: str,
 ) -> Report:
-    """The report of a checked scene."""
+    """The report of a checked scene (``shard`` is ``"K/N"`` for one shard's part)."""
     constraints = []
     for r in results:
         worst = r.worst
@@ -140,7 +153,9 @@ def build_report(
         )
     return Report(
         scene=scene,
+        scene_sha256=scene_sha256,
         frames=frames,
+        fps=fps,
         samples=samples,
         shard=shard,
         summary=summarize([c.verdict for c in constraints]),
@@ -177,7 +192,9 @@ def to_markdown(report: Report) -> str:
     lines = [
         f"# Constraint report: {report.scene}",
         "",
-        f"Frames {report.frames[0]}–{report.frames[1]}, {report.samples} extra samples between drawings.",
+        f"Frames {report.frames[0]}–{report.frames[1]} at {report.fps:g} fps, "
+        f"{report.samples} extra samples between drawings"
+        + (f"; shard {report.shard} of the job." if report.shard else "."),
         "",
         f"**{summary_line(report.summary)}**",
         "",
@@ -213,11 +230,66 @@ def report_schema_text() -> str:
     return json.dumps(schema, indent=2, sort_keys=True, ensure_ascii=False) + "\n"
 
 
+def shard_of(report: Report) -> tuple[int, int] | None:
+    """``(K, N)`` of a shard's partial report, else ``None``."""
+    if report.shard is None:
+        return None
+    k, _, n = report.shard.partition("/")
+    return int(k), int(n)
+
+
+def _which(report: Report) -> str:
+    """``shard 2/3 (frames 16-31)`` or ``frames 0-48``: a report among those merged."""
+    span = f"frames {report.frames[0]}-{report.frames[1]}"
+    return f"shard {report.shard} ({span})" if report.shard else span
+
+
+def _same_scene(reports: list[Report]) -> None:
+    """Refuse reports of different scenes (by content hash), fps or samples."""
+    first = reports[0]
+    for r in reports[1:]:
+        if r.scene_sha256 != first.scene_sha256:
+            raise ValueError(
+                f"{_which(first)} and {_which(r)} were measured on different scenes "
+                f"(scene_sha256 {first.scene_sha256[:12]}... and {r.scene_sha256[:12]}...): "
+                "was the scene edited between shards, or rendered by another version?"
+            )
+        if r.fps != first.fps or r.samples != first.samples:
+            raise ValueError(
+                f"{_which(first)} and {_which(r)} differ in fps or samples "
+                f"({first.fps:g} fps, {first.samples} samples and {r.fps:g} fps, {r.samples} samples)"
+            )
+
+
+def _all_shards(reports: list[Report]) -> None:
+    """Refuse shards of N without all N of them, or with one given twice."""
+    given: dict[int, list[int]] = {}
+    for r in reports:
+        kn = shard_of(r)
+        if kn is not None:
+            given.setdefault(kn[1], []).append(kn[0])
+    problems = []
+    for n, ks in sorted(given.items()):
+        twice = sorted({k for k in ks if ks.count(k) > 1})
+        missing = [k for k in range(1, n + 1) if k not in ks]
+        for which, what in ((twice, "given twice"), (missing, "missing")):
+            if which:
+                listed = ", ".join(f"{k}/{n}" for k in which)
+                problems.append(
+                    f"shards {listed} are {what}" if len(which) > 1 else f"shard {listed} is {what}"
+                )
+    if problems:
+        raise ValueError("; ".join(problems))
+
+
 def merge(reports: list[Report]) -> Report:
     """Combine the reports of shards (or frame ranges) into the report of one run.
 
-    The shards must be of the same scene and constraints, with the same samples, and
-    their frame ranges must tile a range without gaps or overlaps. Criteria and the
+    The shards must be of the same scene (the same ``scene_sha256``, however the path
+    was spelled) and constraints, with the same fps and samples; shard reports
+    (``shard`` K/N) must come with all N of their shards, each once; and the frame
+    ranges must tile a range without gaps or overlaps. The merged report names the
+    scene as the first shard does. Criteria and the
     worst keys do not depend on the frames measured; each part's largest residual is
     the largest of the shards' (the earliest on ties, as in one run), and verdicts and
     the summary are decided again from those.
@@ -229,6 +301,8 @@ def merge(reports: list[Report]) -> Report:
     """
     if not reports:
         raise ValueError("no reports to merge")
+    _same_scene(reports)
+    _all_shards(reports)
     ordered = sorted(reports, key=lambda r: r.frames[0])
     first = ordered[0]
     for prev, cur in zip(ordered, ordered[1:], strict=False):
@@ -238,8 +312,6 @@ def merge(reports: list[Report]) -> Report:
                 f"frames {prev.frames[0]}-{prev.frames[1]} and {cur.frames[0]}-{cur.frames[1]} {gap}"
             )
     for r in ordered[1:]:
-        if r.scene != first.scene or r.samples != first.samples:
-            raise ValueError(f"reports of different scenes or samples: {first.scene!r} and {r.scene!r}")
         if [(c.name, c.kind, [p.label for p in c.parts]) for c in r.constraints] != [
             (c.name, c.kind, [p.label for p in c.parts]) for c in first.constraints
         ]:
@@ -275,7 +347,9 @@ def merge(reports: list[Report]) -> Report:
         )
     return Report(
         scene=first.scene,
+        scene_sha256=first.scene_sha256,
         frames=(ordered[0].frames[0], ordered[-1].frames[1]),
+        fps=first.fps,
         samples=first.samples,
         summary=summarize([c.verdict for c in constraints]),
         constraints=constraints,

@@ -137,11 +137,25 @@ def test_shards_tile_the_frames_and_merge_into_the_single_report(
     assert (out / "report.md").read_bytes() == (single / "report.md").read_bytes()
 
 
-def test_merge_refuses_gaps_and_overlaps(stress_on_twos: Path, tmp_path: Path) -> None:
+def test_merge_refuses_missing_shards_gaps_and_overlaps(stress_on_twos: Path, tmp_path: Path) -> None:
     s1, s2, s3 = render_shards(stress_on_twos, tmp_path, 3)
     whole = tmp_path / "whole"
     assert invoke(stress_on_twos, "-o", whole, "--format", "svg", "-q").exit_code in (0, 1)
-    for dirs, word in (((s1, s3), "gap"), ((s1, s1), "overlap"), ((whole, s2), "overlap")):
+    for dirs, why in (
+        ((s2, s3), "shard 1/3 is missing"),
+        ((s1, s3), "shard 2/3 is missing"),
+        ((s1, s1), "shard 1/3 is given twice; shards 2/3, 3/3 are missing"),
+        ((whole, s2), "shards 1/3, 3/3 are missing"),
+    ):
+        result = invoke("report", "merge", *dirs)
+        assert result.exit_code == 2, (dirs, result.stdout)
+        assert result.stderr.splitlines()[-1] == f"Error: cannot merge: {why}"
+    # reports of frame ranges (not shards) must tile
+    first, gap, late = tmp_path / "first", tmp_path / "gap", tmp_path / "late"
+    for folder, frames in ((first, "0:20"), (gap, "25:36"), (late, "15:36")):
+        code = invoke(stress_on_twos, "-o", folder, "--frames", frames, "--format", "svg", "-q").exit_code
+        assert code in (0, 1)
+    for dirs, word in (((first, gap), "leave a gap"), ((first, late), "overlap")):
         result = invoke("report", "merge", *dirs)
         assert result.exit_code == 2, (dirs, result.stdout)
         assert "cannot merge" in result.stderr and word in result.stderr
