@@ -16,7 +16,7 @@ from importlib.metadata import version
 from pathlib import Path
 
 import pytest
-from click.testing import CliRunner, Result
+from click.testing import Result
 from PIL import Image
 
 from inbetween_cli import __version__
@@ -24,6 +24,7 @@ from inbetween_cli.cli import main
 from inbetween_cli.pipeline import frame_name
 from inbetween_cli.scene.load import read_scene
 from inbetween_cli.scene.source import parse
+from tests.conftest import invoke
 
 ROOT = Path(__file__).resolve().parent.parent
 SAMPLES = sorted([*ROOT.glob("samples/*.yaml"), *ROOT.glob("samples/*.json")])
@@ -53,13 +54,6 @@ curves:
       - {t: 0, cvs: [[50, 5], [60, 5], [60, 15]]}
       - {t: 8, cvs: [[48, 5], [58, 5], [58, 15]]}
 """
-
-
-def invoke(*args: str | Path) -> Result:
-    result = CliRunner().invoke(main, [str(a) for a in args], prog_name="inbetween")
-    if result.exception is not None and not isinstance(result.exception, SystemExit):
-        raise result.exception
-    return result
 
 
 def no_traceback(result: Result) -> None:

@@ -20,7 +20,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from click.testing import CliRunner, Result
 from PIL import Image
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -29,21 +28,14 @@ sys.path.insert(0, str(ROOT))  # the bench package (stress scene, Synfig export)
 from bench.stress import stress_scene  # noqa: E402
 from bench.synfig import to_sif  # noqa: E402
 from inbetween_cli import pipeline  # noqa: E402
-from inbetween_cli.cli import main  # noqa: E402
 from inbetween_cli.outfolder.manifest import MANIFEST  # noqa: E402
 from inbetween_cli.render import svg  # noqa: E402
 from inbetween_cli.render.build import FrameBuilder  # noqa: E402
 from inbetween_cli.scene.model import Scene  # noqa: E402
 from inbetween_cli.timeline import compile_scene  # noqa: E402
+from tests.conftest import invoke  # noqa: E402
 
 SAMPLE = ROOT / "samples" / "mickey.yaml"  # attach (linear) and area (not) constraints
-
-
-def invoke(*args: str | Path) -> Result:
-    result = CliRunner().invoke(main, [str(a) for a in args], prog_name="inbetween")
-    if result.exception is not None and not isinstance(result.exception, SystemExit):
-        raise result.exception
-    return result
 
 
 def files(folder: Path) -> dict[str, bytes]:

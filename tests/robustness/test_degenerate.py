@@ -29,10 +29,9 @@ from typing import Any
 
 import numpy as np
 import pytest
-from click.testing import CliRunner, Result
+from click.testing import Result
 from PIL import Image
 
-from inbetween_cli.cli import main
 from inbetween_cli.errors import RenderError
 from inbetween_cli.geom import shapes
 from inbetween_cli.render import clip, png
@@ -40,14 +39,7 @@ from inbetween_cli.render.build import FrameBuilder
 from inbetween_cli.render.frame import Frame, FramePath, PathStyle
 from inbetween_cli.scene.load import read_scene
 from inbetween_cli.timeline import Rig, compile_scene
-
-
-def invoke(*args: str | Path) -> Result:
-    result = CliRunner().invoke(main, [str(a) for a in args], prog_name="inbetween")
-    if result.exception is not None and not isinstance(result.exception, SystemExit):
-        raise result.exception
-    assert "Traceback" not in result.stderr
-    return result
+from tests.conftest import invoke
 
 
 def scene_text(curves: str, constraints: str = "[]", frames: str = "[0, 4]", size: str = "200, 200") -> str:

@@ -36,12 +36,12 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from click.testing import CliRunner, Result
+from click.testing import Result
 from PIL import Image
 
 from bench.stress import stress_scene
-from inbetween_cli.cli import main
 from inbetween_cli.outfolder import LOCK, MANIFEST, atomic
+from tests.conftest import invoke
 
 TINY = """\
 inbetween: 1
@@ -54,14 +54,6 @@ curves:
       - {t: 0, cvs: [[4, 40], [10, 10], [30, 10], [36, 40]]}
       - {t: 9, cvs: [[8, 40], [18, 10], [38, 10], [44, 40]]}
 """
-
-
-def invoke(*args: str | Path) -> Result:
-    result = CliRunner().invoke(main, [str(a) for a in args], prog_name="inbetween")
-    if result.exception is not None and not isinstance(result.exception, SystemExit):
-        raise result.exception
-    assert "Traceback" not in result.stderr
-    return result
 
 
 def render(scene: Path, out: Path, *more: str) -> Result:
