@@ -152,13 +152,70 @@ class CurveBasis:
         return out.reshape(segs * (d + 1), self.count)
 
     @cached_property
+    def gaps(self) -> tuple[int, ...]:
+        """Segments that do not start where the previous segment ends, in order.
+
+        Only an open B-spline has them: at an interior knot of multiplicity ``m``
+        the curve is ``C^{p-m}``, so where ``m > p`` (the segments on either side
+        of it use disjoint CVs) the curve jumps and the next segment starts a new
+        piece of the path. Known from the knot vector alone: a gap is drawn as a
+        move even in a frame where its two ends happen to coincide. Bézier curves,
+        polylines and closed (periodic uniform) B-splines have none.
+
+        Returns
+        -------
+        tuple of int
+            Indices ``i`` (``0 < i < S``) of the segments that start a new piece.
+        """
+        if self.kind != "bspline" or self.closed:
+            return ()
+        # consecutive non-empty spans s_a < s_b meet at a knot of multiplicity s_b - s_a
+        mult = np.diff(self._spans)
+        return tuple(int(i) + 1 for i in np.flatnonzero(mult > self.degree))
+
+    @property
+    def runs(self) -> tuple[tuple[int, int], ...]:
+        """Segment ranges ``[first, stop)`` of the curve's connected pieces (split at :attr:`gaps`)."""
+        bounds = (0, *self.gaps, self.segments)
+        return tuple(zip(bounds[:-1], bounds[1:], strict=True))
+
+    def path_moves(self, per_segment: int) -> tuple[int, ...]:
+        """Where pieces after the first start in a path of ``per_segment`` points per segment.
+
+        The path holds, for each piece of :attr:`runs`, its start point and then
+        ``per_segment`` points per segment (3 for :attr:`cubic_pieces`, 1 for
+        :attr:`line_pieces`).
+
+        Returns
+        -------
+        tuple of int
+            Point indices of the starts of the second and later pieces (SVG ``M``).
+        """
+        out, at = [], 0
+        for first, stop in self.runs[:-1]:
+            at += 1 + per_segment * (stop - first)
+            out.append(at)
+        return tuple(out)
+
+    def _path_rows(self, pieces: Array) -> Array:
+        """Path rows of Bézier ``pieces`` ``(S, k + 1, n)``: per run, its start then ``k`` rows a segment."""
+        rows = []
+        for first, stop in self.runs:
+            rows.append(pieces[first, 0][None])
+            rows.append(pieces[first:stop, 1:].reshape(-1, self.count))
+        return np.concatenate(rows, axis=0)
+
+    @cached_property
     def cubic_pieces(self) -> Array | None:
         """Exact cubic Bézier path matrix when the degree is 2 or 3, else ``None``.
 
         Returns
         -------
-        ndarray, shape (3 S + 1, n)
-            Rows: start point, then three CVs per segment (``C`` command operands).
+        ndarray, shape (3 S + R, n)
+            For each of the ``R`` connected pieces (:attr:`runs`; one unless the
+            curve has :attr:`gaps`): its start point, then three CVs per segment
+            (``C`` command operands). The starts after the first are at
+            ``path_moves(3)``.
         """
         d, segs = self.degree, self.segments
         if d not in (2, 3):
@@ -167,5 +224,19 @@ class CurveBasis:
         if d == 2:  # degree elevation: exact
             b0, b1, b2 = pieces[:, 0], pieces[:, 1], pieces[:, 2]
             pieces = np.stack([b0, (b0 + 2 * b1) / 3, (2 * b1 + b2) / 3, b2], axis=1)
-        rows = [pieces[0, 0][None]] + [pieces[:, 1:].reshape(3 * segs, self.count)]
-        return np.concatenate(rows, axis=0)
+        return self._path_rows(pieces)
+
+    @cached_property
+    def line_pieces(self) -> Array | None:
+        """Polyline path matrix when the degree is 1, else ``None``.
+
+        Returns
+        -------
+        ndarray, shape (S + R, n)
+            For each of the ``R`` connected pieces (:attr:`runs`): its start point,
+            then one end point per segment (``L`` operands); later starts at
+            ``path_moves(1)``.
+        """
+        if self.degree != 1:
+            return None
+        return self._path_rows(self.bezier_pieces.reshape(self.segments, 2, self.count))

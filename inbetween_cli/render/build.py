@@ -47,6 +47,7 @@ class _CurvePlan:
     closed: bool
     style: PathStyle
     rows: int
+    moves: tuple[int, ...]  # subpath starts ("cubic", "line"); gap segments ("flat")
 
 
 class FrameBuilder:
@@ -70,15 +71,15 @@ class FrameBuilder:
         self.plans: dict[str, _CurvePlan] = {}
         for name, curve in rig.curves.items():
             basis = curve.basis
-            cubic = basis.cubic_pieces
-            if basis.degree == 1:
-                kind, matrix = "line", _line_rows(basis.bezier_pieces, basis.segments, basis.count)
+            cubic, line = basis.cubic_pieces, basis.line_pieces
+            if line is not None:
+                kind, matrix, moves = "line", line, basis.path_moves(1)
             elif cubic is not None:
-                kind, matrix = "cubic", cubic
+                kind, matrix, moves = "cubic", cubic, basis.path_moves(3)
             else:
-                kind, matrix = "flat", basis.bezier_pieces
+                kind, matrix, moves = "flat", basis.bezier_pieces, basis.gaps
             self.plans[name] = _CurvePlan(
-                name, kind, matrix, basis.closed, path_style(curve.source.style), matrix.shape[0]
+                name, kind, matrix, basis.closed, path_style(curve.source.style), matrix.shape[0], moves
             )
         # for linear tracks, apply each path map to the keys once: points = W @ mapped
         self._mapped: list[tuple[trajectory.Track, tuple[str, ...], Array, tuple[int, ...]]] = []
@@ -125,11 +126,11 @@ class FrameBuilder:
             paths = []
             for name, plan in self.plans.items():
                 pts = points[name][i]
-                kind = plan.kind
+                kind, moves = plan.kind, plan.moves
                 if kind == "flat":
                     d1 = self.rig.curves[name].basis.degree + 1
                     try:
-                        pts = flatten(pts.reshape(-1, d1, 2), self.flatness)
+                        pts, moves = _flatten(pts.reshape(-1, d1, 2), plan.moves, self.flatness)
                     except FlattenLimitError as err:
                         raise RenderError(
                             f"curve {name!r} at frame {int(number)} is too large to draw within "
@@ -143,11 +144,27 @@ class FrameBuilder:
                     # B-splines) leaves ~1e-13 gaps, which AGG strokes as a notch
                     pts = pts.copy()
                     pts[-1] = pts[0]
-                paths.append(FramePath(name, kind, pts, plan.closed, plan.style))
+                paths.append(FramePath(name, kind, pts, plan.closed, plan.style, moves))
             yield Frame(int(number), canvas.width, canvas.height, self.background, tuple(paths))
 
 
-def _line_rows(pieces: Array, segments: int, count: int) -> Array:
-    """Degree-1 pieces ``(2 S, n)`` → polyline rows ``(S + 1, n)``."""
-    pairs = pieces.reshape(segments, 2, count)
-    return np.concatenate([pairs[:1, 0], pairs[:, 1]], axis=0)
+def _flatten(pieces: Array, gaps: tuple[int, ...], tolerance: float) -> tuple[Array, tuple[int, ...]]:
+    """Flatten Bézier ``pieces`` ``(S, d + 1, 2)`` into a polyline, a subpath after each gap.
+
+    :func:`~inbetween_cli.geom.bezier.flatten` gives ``N`` points per segment (from
+    its start) and the last end point; before each gap segment ``g`` the end point
+    of segment ``g - 1`` is inserted, and a new subpath starts at segment ``g``.
+
+    Returns
+    -------
+    points : ndarray, shape (S N + 1 + len(gaps), 2)
+    moves : tuple of int
+        Indices of the subpath starts after the first.
+    """
+    flat = flatten(pieces, tolerance)
+    if not gaps:
+        return flat, ()
+    steps = (flat.shape[0] - 1) // pieces.shape[0]
+    at = np.asarray(gaps, dtype=np.int64)
+    flat = np.insert(flat, at * steps, pieces[at - 1, -1], axis=0)
+    return flat, tuple((at * steps + np.arange(1, at.shape[0] + 1)).tolist())

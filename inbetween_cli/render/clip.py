@@ -17,6 +17,7 @@ sees them:
 * the stroke is the outline's segments clipped to the safe box (Liang–Barsky),
   split into subpaths where a segment leaves it.
 
+A path with several subpaths (a curve with gaps) is clipped subpath by subpath.
 Whatever changes lies outside the canvas. Paths inside the safe box, which is every
 path of an ordinary scene, are drawn exactly as given.
 """
@@ -80,6 +81,13 @@ def _halves(c: Cubic) -> tuple[Cubic, Cubic]:
     e, f = _mid(a, b), _mid(b, d)
     g = _mid(e, f)
     return (p0, a, e, g), (g, f, d, p3)
+
+
+def split(points: NDArray[np.float64], moves: tuple[int, ...]) -> list[NDArray[np.float64]]:
+    """The points of each subpath of a path whose later subpaths start at ``moves``."""
+    if not moves:
+        return [points]
+    return np.split(points, list(moves))
 
 
 def edges(points: NDArray[np.float64], kind: str, closed: bool) -> list[Edge]:

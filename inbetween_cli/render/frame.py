@@ -37,8 +37,14 @@ class FramePath:
         one point per line segment (``M`` then ``L``).
     points : ndarray, shape (m, 2)
     closed : bool
-        Close the path (SVG ``Z``).
+        Close the path (SVG ``Z``, which closes its last subpath).
     style : PathStyle
+    moves : tuple of int
+        Indices into ``points`` where a new subpath starts (SVG ``M``): the curve has
+        a gap there (:attr:`~inbetween_cli.geom.basis.CurveBasis.gaps`). Each subpath
+        is laid out as the whole path is described above. Empty for a connected
+        curve, which is every closed one. A fill fills every subpath, each closed by
+        its chord, under the nonzero rule over all of them (SVG's default).
     """
 
     id: str
@@ -46,6 +52,7 @@ class FramePath:
     points: NDArray[np.float64]
     closed: bool
     style: PathStyle
+    moves: tuple[int, ...] = ()
 
 
 @dataclass(frozen=True)

@@ -26,16 +26,16 @@ def _path(path: FramePath):  # type: ignore[no-untyped-def]
     import aggdraw
 
     p = aggdraw.Path()
-    pts = path.points
-    p.moveto(float(pts[0, 0]), float(pts[0, 1]))
-    if path.kind == "cubic":
-        flat = pts[1:].reshape(-1, 6).tolist()
-        for x1, y1, x2, y2, x3, y3 in flat:
-            p.curveto(x1, y1, x2, y2, x3, y3)
-    else:
-        for x, y in pts[1:].tolist():
-            p.lineto(x, y)
-    if path.closed:
+    for pts in clip.split(path.points, path.moves):  # one subpath per piece (AGG fills nonzero)
+        p.moveto(float(pts[0, 0]), float(pts[0, 1]))
+        if path.kind == "cubic":
+            flat = pts[1:].reshape(-1, 6).tolist()
+            for x1, y1, x2, y2, x3, y3 in flat:
+                p.curveto(x1, y1, x2, y2, x3, y3)
+        else:
+            for x, y in pts[1:].tolist():
+                p.lineto(x, y)
+    if path.closed:  # closes the last subpath, as SVG's Z
         p.close()
     return p
 
@@ -63,14 +63,21 @@ def _draw_clipped(canvas, path: FramePath, pen, brush, width: int, height: int) 
     reach = 2.0 + (4.0 * path.style.width if pen is not None else 0.0)  # miter joins: 4 × width
     reach = min(reach, clip.REACH * max(width, height) / 2)
     view = (-reach, -reach, width + reach, height + reach)
-    if brush is not None:
-        outline = clip.tame(clip.edges(path.points, path.kind, True), safe, view)
-        filled = clip.fill_outline(outline, safe)
-        if filled is not None:
-            canvas.path(_agg_path([filled]), brush)
+    runs = clip.split(path.points, path.moves)
+    if brush is not None:  # every subpath closed, one path: nonzero over all of them
+        filled = []
+        for pts in runs:
+            part = clip.fill_outline(clip.tame(clip.edges(pts, path.kind, True), safe, view), safe)
+            if part is not None:
+                filled.append(part)
+        if filled:
+            canvas.path(_agg_path(filled), brush)
     if pen is not None:
-        outline = clip.tame(clip.edges(path.points, path.kind, path.closed), safe, view)
-        stroked = clip.stroke_outline(outline, safe, path.closed)
+        stroked = []
+        for i, pts in enumerate(runs):
+            closed = path.closed and i == len(runs) - 1  # Z closes the last subpath
+            outline = clip.tame(clip.edges(pts, path.kind, closed), safe, view)
+            stroked += clip.stroke_outline(outline, safe, closed)
         if stroked:
             canvas.path(_agg_path(stroked), pen)
 

@@ -1,7 +1,7 @@
 """Frame → SVG text (svgwrite), deterministic: same frame, same bytes.
 
 Each curve is one ``<path id="NAME">`` with absolute commands ``M``, ``C``, ``L``,
-``Z``; numbers are rounded to 3 decimals with trailing zeros dropped (``ntos`` in
+``Z`` (a further ``M`` starts each piece after a gap in the curve); numbers are rounded to 3 decimals with trailing zeros dropped (``ntos`` in
 fontTools' SVG pen does the same).
 """
 
@@ -39,18 +39,27 @@ def fmt_numbers(values: NDArray[np.float64]) -> list[str]:
 
 
 @lru_cache(maxsize=256)
-def _template(kind: str, points: int, closed: bool) -> str:
-    """``%``-template of the path data for ``points`` points (``%.3f`` per number)."""
+def _template(kind: str, points: int, closed: bool, moves: tuple[int, ...] = ()) -> str:
+    """``%``-template of the path data for ``points`` points (``%.3f`` per number).
+
+    A subpath (``M``, then ``C`` or ``L`` commands) starts at point 0 and at each of
+    ``moves`` (see :class:`~.frame.FramePath`).
+    """
     pair = "%.3f %.3f"
-    if kind == "cubic":
-        body = "".join("C" + " ".join([pair] * 3) for _ in range((points - 1) // 3))
-    else:
-        body = "".join("L" + pair for _ in range(points - 1))
-    return "M" + pair + body + ("Z" if closed else "")
+    bounds = (0, *moves, points)
+    out = []
+    for start, stop in zip(bounds[:-1], bounds[1:], strict=True):
+        if kind == "cubic":
+            body = "".join("C" + " ".join([pair] * 3) for _ in range((stop - start - 1) // 3))
+        else:
+            body = "".join("L" + pair for _ in range(stop - start - 1))
+        out.append("M" + pair + body)
+    return "".join(out) + ("Z" if closed else "")
 
 
 def _raw_data(path: FramePath) -> str:
-    return _template(path.kind, path.points.shape[0], path.closed) % tuple(path.points.reshape(-1).tolist())
+    template = _template(path.kind, path.points.shape[0], path.closed, path.moves)
+    return template % tuple(path.points.reshape(-1).tolist())
 
 
 def path_data(path: FramePath) -> str:
@@ -200,9 +209,9 @@ def _number_fields(values: NDArray[np.float64]) -> list[object] | None:
 
 
 @lru_cache(maxsize=64)
-def _frame_template(shapes: tuple[tuple[str, int, bool], ...], number: str) -> str:
+def _frame_template(shapes: tuple[tuple[str, int, bool, tuple[int, ...]], ...], number: str) -> str:
     """Template of every path's data of a frame, one line per path, ``number`` per number."""
-    return "\n".join(_template(kind, n, closed) for kind, n, closed in shapes).replace("%.3f", number)
+    return "\n".join(_template(*shape) for shape in shapes).replace("%.3f", number)
 
 
 @lru_cache(maxsize=4096)
@@ -226,7 +235,7 @@ def to_svg(frame: Frame) -> str:
         return to_svg_reference(frame)
     parts = [_head(frame.width, frame.height, frame.background)]
     if frame.paths:
-        shapes = tuple((p.kind, p.points.shape[0], p.closed) for p in frame.paths)
+        shapes = tuple((p.kind, p.points.shape[0], p.closed, p.moves) for p in frame.paths)
         values = np.concatenate([p.points.reshape(-1) for p in frame.paths]).astype(np.float64)
         fields = _number_fields(values)
         if fields is not None:
