@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from inbetween_cli.constraints import check as check_module
+from inbetween_cli.constraints import criteria as criteria_module
 from inbetween_cli.constraints.check import CRITERIA, ConstraintResult, PartResult
 from inbetween_cli.geom import trajectory
 from inbetween_cli.snap import snap_keys
@@ -252,7 +252,7 @@ def test_condition_threshold_is_what_decides(monkeypatch: pytest.MonkeyPatch) ->
     """Lowering MAX_CONDITION below the ordinary natural system's (≈ 100) fails it; tcb (1) passes."""
     cond = trajectory.condition_number(trajectory.Track((0.0, 24.0, 48.0), "natural"))
     assert 10 < cond < 1000
-    monkeypatch.setattr(check_module, "MAX_CONDITION", 10.0)
+    monkeypatch.setattr(criteria_module, "MAX_CONDITION", 10.0)
     r = result(mickey([ATTACH], method="natural"))
     assert r.verdict == "observed"
     for reason in only_failing(r, "unique"):

@@ -165,7 +165,7 @@ def snapped(data: dict[str, Any]) -> dict[str, Any]:
     checker = Checker(rig, frame_numbers(s.timing), drawing_times(s.timing, frame_numbers(s.timing)), 0)
     for part in expand(s)[0].parts:
         if part.kind == "derivative":
-            assume(abs(checker.sigma(part)) > 1e-2)
+            assume(abs(part.sigma(checker)) > 1e-2)  # type: ignore[attr-defined]
     keys, _ = snap_keys(s)
     for name, curve in data["curves"].items():
         for k, key in enumerate(curve["keys"]):

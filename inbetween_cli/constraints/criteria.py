@@ -1,0 +1,165 @@
+"""The four association criteria (avoidance), judged for any part kind.
+
+For every primitive part, four criteria decide whether the inbetweening theorem
+(docs/theory.md; Hardock 1989, §5.6) guarantees it:
+
+1. ``linear``: it is a linear map equality ``A x = b`` of the CVs at fixed parameters
+   (the kind says, :meth:`~.kinds.base.Part.linear`); affine (``b ≠ 0``) only counts
+   when every frame's weights sum to one (extension A, :func:`affine`).
+2. ``keys``: it holds at every key of the curves involved, within tolerance.
+3. ``conformity``: the curves involved are interpolated with the same weights
+   (extension B: only the support matters, and all CVs of a curve share its track).
+4. ``unique``: each involved interpolation is linear in the data (superposition on
+   random data) and unique (condition number of a global system), judged by what it
+   does, not by its name (extension C).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..geom import trajectory
+from ..geom.linmap import support
+from . import words
+from .evaluate import Evaluator
+
+if TYPE_CHECKING:
+    from .kinds.base import Part
+
+Array = NDArray[np.float64]
+
+#: Two curves' weights agree when they differ by less than this (weights are O(1)).
+CONFORMITY_EPS = 1e-12
+#: Superposition error, relative to the data, below which a method counts as linear.
+LINEARITY_EPS = 1e-9
+#: A global system with a larger condition number is treated as singular: solving
+#: it loses more than 10 of the 16 significant digits.
+MAX_CONDITION = 1e10
+
+
+@dataclass(frozen=True)
+class Criterion:
+    """One criterion's outcome and a reason a user can act on."""
+
+    ok: bool
+    reason: str
+
+
+def linear(ev: Evaluator, part: Part[Any], params: Any) -> Criterion:
+    """Criterion 1: a moving parameter is no fixed map; else the kind decides."""
+    if part.moving:
+        where = next(w for w, _ in part.sides if w.moving is not None)
+        return Criterion(False, words.moving_parameter(where.curve, where.text))
+    return part.linear(ev, params)
+
+
+def affine(ev: Evaluator, part: Part[Any], text: str) -> Criterion:
+    """Criterion 1 for an affine map ``A x = b``, ``b ≠ 0`` (extension A).
+
+    It is kept by interpolation only if every frame's weights sum to one,
+    ``Σ_λ α_λ(t) = 1``, for every curve involved: measured, not assumed.
+    """
+    worst, name = 0.0, ""
+    for n in part.curves:
+        w = ev.tracks.weights(ev.rig.curves[n].track)
+        dev = float(np.max(np.abs(w.sum(axis=1) - 1.0))) if w.size else 0.0
+        if dev > worst or not name:
+            worst, name = dev, n
+    if worst <= CONFORMITY_EPS:
+        return Criterion(True, words.weights_sum(text, worst))
+    return Criterion(False, words.weights_do_not_sum(text, name, worst))
+
+
+def keys(ev: Evaluator, part: Part[Any], params: Any) -> tuple[Criterion, float, float]:
+    """Criterion 2, with the worst key's time and residual (the earliest among equals)."""
+    idx = ev.key_index(part.curves)
+    key_res = part.residual(ev, idx, params)
+    kw = int(np.argmax(key_res))
+    t_key = float(ev.times[idx][kw])
+    if bool(key_res[kw] <= part.tolerance):
+        c = Criterion(True, words.keys_hold(part.curves, t_key, key_res[kw], part.unit))
+    else:
+        note = part.key_note(ev, idx[kw : kw + 1], params)
+        c = Criterion(False, words.keys_fail(t_key, key_res[kw], part.unit, part.tolerance) + note)
+    return c, t_key, float(key_res[kw])
+
+
+def conformity(ev: Evaluator, part: Part[Any]) -> Criterion:
+    """Criterion 3: equal weights for the curves involved.
+
+    A curve with one key does not move. With ``x_S`` constant and the moving side's
+    weights summing to one, ``A_R x_R(t) = Σ α_λ A_R x_R,λ = Σ α_λ (b − A_S x_S) =
+    b − A_S x_S``: conformal with any such track (extension A).
+    """
+    names = part.curves
+    if len(names) == 1:
+        return Criterion(True, words.one_curve(names[0]))
+    static = [n for n in names if len(ev.rig.curves[n].track.times) == 1]
+    moving = [n for n in names if n not in static]
+    note = ""
+    if static:
+        if not moving:
+            return Criterion(True, words.none_moves(names))
+        for n in moving:
+            dev = float(np.max(np.abs(ev.tracks.weights(ev.rig.curves[n].track).sum(axis=1) - 1.0)))
+            if dev > CONFORMITY_EPS:
+                return Criterion(False, words.static_but_unsummed(static[0], n, dev))
+        note = words.static_note(static, moving)
+        if len(moving) == 1:
+            return Criterion(True, words.static_conformal(note))
+        names = tuple(moving)
+    tracks = [ev.rig.curves[n].track for n in names]
+    union = sorted({t for tr in tracks for t in tr.times})
+    expanded = []
+    for tr in tracks:
+        w = ev.tracks.weights(tr)
+        full = np.zeros((w.shape[0], len(union)))
+        full[:, [union.index(t) for t in tr.times]] = w
+        expanded.append(full)
+    diff = max(float(np.max(np.abs(e - expanded[0]))) for e in expanded[1:])
+    sup = _support_text(ev, part)
+    if diff <= CONFORMITY_EPS:
+        return Criterion(True, words.same_weights(names, sup, note))
+    reasons = []
+    for other in names[1:]:
+        reasons += words.track_differences(
+            names[0], ev.rig.curves[names[0]].track, other, ev.rig.curves[other].track
+        )
+    return Criterion(False, words.different_weights(reasons, diff, sup))
+
+
+def _support_text(ev: Evaluator, part: Part[Any]) -> str:
+    """The CVs each side's basis row touches at the first key (``nose CVs 9, 10, 11``)."""
+    out = []
+    for w, order in part.sides:
+        basis = ev.rig.curves[w.curve].basis
+        t0 = np.array([ev.rig.curves[w.curve].track.times[0]])
+        idx = support(w.rows(basis, t0, order)[0])
+        out.append(f"{w.curve} CVs {', '.join(str(i) for i in idx)}")
+    if not out:
+        return ", ".join(f"all CVs of {n}" for n in part.curves)
+    return "; ".join(out)
+
+
+def linearity(ev: Evaluator, name: str) -> Criterion:
+    """Criterion 4 for one curve's track: superposition, then the condition number."""
+    track = ev.rig.curves[name].track
+    error = ev.tracks.superposition_error(track)  # computed once per track
+    if not np.isfinite(error) or error > LINEARITY_EPS:
+        return Criterion(False, words.not_superposable(name, track.method, error))
+    cond = trajectory.condition_number(track)
+    if cond > MAX_CONDITION:
+        return Criterion(False, words.ill_conditioned(name, track.method, cond, MAX_CONDITION))
+    shown = cond if track.method == "natural" else None
+    return Criterion(True, words.linear_and_unique(name, track.method, error, shown))
+
+
+def unique(ev: Evaluator, part: Part[Any]) -> Criterion:
+    """Criterion 4 for every curve involved: the first failure, or every curve's reason."""
+    each = [linearity(ev, n) for n in part.curves]
+    bad = [c for c in each if not c.ok]
+    return bad[0] if bad else Criterion(True, "; ".join(c.reason for c in each))

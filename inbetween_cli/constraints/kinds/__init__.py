@@ -1,0 +1,39 @@
+"""Part kinds, one module each, and the registry that maps kind names to them.
+
+Importing this package registers every built-in kind (see :mod:`.base`).
+"""
+
+from __future__ import annotations
+
+from . import angle, area, derivative, distance, inclusion, point
+from .angle import AnglePart
+from .area import AreaPart
+from .base import PART_KINDS, SCENE_KINDS, NoParams, PairPart, Part, expands, register
+from .derivative import DerivativePart
+from .distance import DistancePart
+from .inclusion import InclusionPart, InsidePart, OutsidePart
+from .point import PointPart
+
+__all__ = [
+    "PART_KINDS",
+    "SCENE_KINDS",
+    "AnglePart",
+    "AreaPart",
+    "DerivativePart",
+    "DistancePart",
+    "InclusionPart",
+    "InsidePart",
+    "NoParams",
+    "OutsidePart",
+    "PairPart",
+    "Part",
+    "PointPart",
+    "angle",
+    "area",
+    "derivative",
+    "distance",
+    "expands",
+    "inclusion",
+    "point",
+    "register",
+]

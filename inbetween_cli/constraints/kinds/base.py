@@ -1,0 +1,233 @@
+"""What a part kind is: the base class every kind derives from, and the kind registry.
+
+A *part* is a primitive constraint (docs/theory.md, "constraints"); its class (its
+*kind*) knows, in one place:
+
+- its residual at measured times (:meth:`Part.residual`), in :attr:`Part.unit`;
+- the quantities it infers from the first key, as a frozen dataclass
+  (:meth:`Part.params`);
+- whether it is a linear map of the CVs, and why (:meth:`Part.linear`);
+- why it fails at a key, when it can say more than the number (:meth:`Part.key_note`);
+- where ``inbetween snap`` moves its ``a`` side (:meth:`Part.snappable`,
+  :meth:`Part.prepare_snap`, :meth:`Part.snap_target`);
+- its words: its label, and the reasons of its ``linear`` criterion.
+
+The checker, detection, snap and the report ask the kind, never its name. A kind
+registers itself with :func:`register`, and the scene constraints it is made from
+with :func:`expands`; adding a kind is one module.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, ClassVar, Generic, TypeVar
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..where import Where
+
+if TYPE_CHECKING:
+    from ...timeline import Rig
+    from ..criteria import Criterion
+    from ..evaluate import Evaluator
+    from ..parts import Builder
+
+Array = NDArray[np.float64]
+
+#: How close (relative) the keys must be to an angle's or distance's restricted form
+#: for snap to impose that form (making the part linear, hence guaranteed); farther
+#: away, snap only makes the value hold in each key.
+RESTRICTED_NEAR = 1e-2
+
+
+@dataclass(frozen=True)
+class NoParams:
+    """The parameters of a kind that infers nothing from the keys."""
+
+
+P = TypeVar("P")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Part(Generic[P]):
+    """A primitive constraint; subclasses are the kinds.
+
+    Attributes
+    ----------
+    kind : str (class)
+        The name in the report (``point``, ``derivative``, ...).
+    unit : str (class)
+        Unit of the residual and the tolerance.
+    label : str
+        As a user reads it: ``point: nose at end = head at 1.5``.
+    tolerance : float
+    """
+
+    kind: ClassVar[str]
+    unit: ClassVar[str]
+    label: str
+    tolerance: float
+
+    # --- what it involves ---------------------------------------------------------------
+
+    @property
+    def curves(self) -> tuple[str, ...]:
+        """Curves involved, without repeats."""
+        raise NotImplementedError
+
+    @property
+    def sides(self) -> tuple[tuple[Where, int], ...]:
+        """The points it compares and the derivative order at each (none for whole curves)."""
+        return ()
+
+    @property
+    def marker(self) -> Where | None:
+        """The point drawn in the overlay (the ``a`` side), or ``None``."""
+        return None
+
+    @property
+    def moving(self) -> bool:
+        """Whether a parameter changes between keys."""
+        return any(w.moving is not None for w, _ in self.sides)
+
+    @classmethod
+    def default_tolerance(cls, point_tolerance: float) -> float:
+        """Tolerance when the scene gives none (or one in another unit)."""
+        raise NotImplementedError
+
+    # --- measuring ----------------------------------------------------------------------
+
+    def params(self, ev: Evaluator) -> P:
+        """Quantities inferred from the first key (σ, φ, τ, δ, A₀, floors)."""
+        raise NotImplementedError
+
+    def residual(self, ev: Evaluator, idx: slice | Array, params: P) -> Array:
+        """Residual at ``ev.times[idx]``; shape (m,), in :attr:`unit`, 0 when it holds exactly."""
+        raise NotImplementedError
+
+    # --- criteria and their words -------------------------------------------------------
+
+    def linear(self, ev: Evaluator, params: P) -> Criterion:
+        """Criterion 1 at fixed parameters: whether it is a linear (or affine) map ``A x = b`` of the CVs."""
+        raise NotImplementedError
+
+    def key_note(self, ev: Evaluator, idx: Array, params: P) -> str:
+        """More on why it fails at the key ``ev.times[idx]`` (``"; ..."``), or ``""``."""
+        return ""
+
+    # --- snap ---------------------------------------------------------------------------
+
+    def snappable(self, rig: Rig) -> bool:
+        """Whether ``inbetween snap`` moves keys to make it hold."""
+        return False
+
+    def prepare_snap(self, ev: Evaluator, params: P) -> object:
+        """What :meth:`snap_target` needs, decided once from the keys as written."""
+        return params
+
+    def snap_target(self, plan: object, rig: Rig, t: float) -> tuple[Array, Array]:
+        """``(row, target)`` at key time ``t``: the ``a`` side ``row @ X`` must equal ``target``.
+
+        ``row`` has shape (n,) (basis row on the ``a`` curve's CVs ``X``, shape (n, dim)),
+        ``target`` shape (dim,), computed from the ``b`` side in ``rig``.
+        """
+        raise NotImplementedError
+
+
+@dataclass(frozen=True, kw_only=True)
+class PairPart(Part[P]):
+    """A part between a point (or derivative) ``a`` and one ``b`` on curves.
+
+    ``a`` is the side ``inbetween snap`` moves; ``order`` the derivative order at both.
+    """
+
+    a: Where
+    b: Where
+    order: int = 0
+
+    @property
+    def curves(self) -> tuple[str, ...]:
+        """``a``'s and ``b``'s curves, without repeats."""
+        return tuple(dict.fromkeys((self.a.curve, self.b.curve)))
+
+    @property
+    def sides(self) -> tuple[tuple[Where, int], ...]:
+        """``a`` and ``b``, each at :attr:`order`."""
+        return ((self.a, self.order), (self.b, self.order))
+
+    @property
+    def marker(self) -> Where | None:
+        """The ``a`` side."""
+        return self.a
+
+    def snappable(self, rig: Rig) -> bool:
+        """Linear kinds snap at fixed parameters (a moving one is no fixed map)."""
+        return not self.moving
+
+    def snap_sides(self, rig: Rig, t: float) -> tuple[Array, Array]:
+        """``(row, eb)`` at time ``t``: ``a``'s basis row (n,) and ``b``'s value (dim,)."""
+        a, b = self.a, self.b
+        time = np.array([t])
+        row = a.rows(rig.curves[a.curve].basis, time, self.order)[0]
+        eb = (b.rows(rig.curves[b.curve].basis, time, self.order) @ rig.curves[b.curve].cvs(time)[0])[0]
+        return row, eb
+
+
+def mapped(matrix: tuple[tuple[float, ...], ...] | None, eb: Array) -> Array:
+    """Rows of ``eb`` (m, dim) mapped by ``M`` (dim, dim): ``eb @ Mᵀ``, or ``eb`` when no matrix.
+
+    Written as an ``einsum`` so each row's result does not depend on the others (BLAS
+    may block rows differently by count).
+    """
+    if matrix is None:
+        return eb
+    return np.einsum("md,ed->me", eb, np.array(matrix, dtype=np.float64))
+
+
+# --- the registry -----------------------------------------------------------------------
+
+#: Part kinds by name.
+PART_KINDS: dict[str, type[Part[Any]]] = {}
+#: A scene constraint's expansion into parts: ``(builder, constraint) -> parts``.
+Expander = Callable[["Builder", Any], Iterable[Part[Any]]]
+#: Expansions by the scene's ``kind:`` name.
+SCENE_KINDS: dict[str, Expander] = {}
+
+K = TypeVar("K", bound=type[Part[Any]])
+
+
+def register(cls: K) -> K:
+    """Class decorator: make ``cls`` the part kind named ``cls.kind``.
+
+    Raises
+    ------
+    ValueError
+        Another class already has that name.
+    """
+    known = PART_KINDS.get(cls.kind)
+    if known is not None and known is not cls:
+        raise ValueError(f"part kind {cls.kind!r} is already {known.__qualname__}")
+    PART_KINDS[cls.kind] = cls
+    return cls
+
+
+def expands(*names: str) -> Callable[[Expander], Expander]:
+    """Decorator: ``fn(builder, constraint)`` expands the scene constraints of these kinds.
+
+    Raises
+    ------
+    ValueError
+        A name already has another expansion.
+    """
+
+    def deco(fn: Expander) -> Expander:
+        for name in names:
+            known = SCENE_KINDS.get(name)
+            if known is not None and known is not fn:
+                raise ValueError(f"scene constraint kind {name!r} already expands with {known.__qualname__}")
+            SCENE_KINDS[name] = fn
+        return fn
+
+    return deco

@@ -1,0 +1,114 @@
+"""``point``: a point of one curve equals a point of another, ``a = M b + τ``.
+
+Residual ``|a(t) − (M b(t) + τ)|`` in scene units (``M`` identity and ``τ`` zero
+unless a transform is given). At fixed parameters it is the linear map
+``A x = τ`` of the CVs (docs/theory.md; Hardock 1989, eq. 4.5), affine when ``τ ≠ 0``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from math import radians
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ..criteria import Criterion, affine
+from .base import Array, NoParams, PairPart, expands, mapped, register
+
+if TYPE_CHECKING:
+    from ...timeline import Rig
+    from ..evaluate import Evaluator
+    from ..parts import Builder
+    from ..where import Where
+
+
+@register
+@dataclass(frozen=True, kw_only=True)
+class PointPart(PairPart[NoParams]):
+    """``a = M b + τ``: ``matrix`` ``M`` (dim × dim) and ``offset`` ``τ`` (dim,), or ``None``."""
+
+    kind = "point"
+    unit = "scene units"
+    matrix: tuple[tuple[float, ...], ...] | None = None
+    offset: tuple[float, ...] | None = None
+
+    @classmethod
+    def default_tolerance(cls, point_tolerance: float) -> float:
+        """The scene's point tolerance."""
+        return point_tolerance
+
+    @classmethod
+    def between(
+        cls,
+        builder: Builder,
+        a: Where,
+        b: Where,
+        override: float | None,
+        primary: str = "scene units",
+        transform: Any = None,
+    ) -> PointPart:
+        """``a = b`` (or ``a = M b + τ`` with a scene ``transform``); ``primary``: unit of ``override``."""
+        matrix = offset = None
+        if transform is not None:
+            dim = len(builder.scene.curves[a.curve].keys[0].cvs[0])
+            matrix, offset = _transform(transform, dim)
+        label = f"point: {a.text} = {b.text}" + (" (transformed)" if transform is not None else "")
+        return cls(
+            label=label, tolerance=builder.tol(cls, override, primary), a=a, b=b, matrix=matrix, offset=offset
+        )
+
+    def params(self, ev: Evaluator) -> NoParams:
+        """Nothing is inferred."""
+        return NoParams()
+
+    def residual(self, ev: Evaluator, idx: slice | Array, params: NoParams) -> Array:
+        """``|a − (M b + τ)|``; shape (m,)."""
+        ea = ev.side(self.a, 0, idx)
+        target = mapped(self.matrix, ev.side(self.b, 0, idx))
+        if self.offset is not None:
+            target = target + np.array(self.offset)
+        return np.linalg.norm(ea - target, axis=1)
+
+    def linear(self, ev: Evaluator, params: NoParams) -> Criterion:
+        """A linear map ``A x = 0``, or affine with a translation."""
+        if self.offset is not None and any(v != 0 for v in self.offset):
+            return affine(ev, self, "a transform with translation: an affine map A x = b, b ≠ 0")
+        return Criterion(True, "point equality at fixed parameters is a linear map of the CVs (A x = 0)")
+
+    def snap_target(self, plan: object, rig: Rig, t: float) -> tuple[Array, Array]:
+        """``a`` onto ``M b + τ``."""
+        row, eb = self.snap_sides(rig, t)
+        target = eb if self.matrix is None else np.array(self.matrix) @ eb
+        if self.offset is not None:
+            target = target + np.array(self.offset)
+        return row, target
+
+
+@expands("point")
+def _point(builder: Builder, c: Any) -> list[PointPart]:
+    return [
+        PointPart.between(
+            builder, builder.where(c.a), builder.where(c.b), c.tolerance, "scene units", c.transform
+        )
+    ]
+
+
+def _transform(transform: Any, dim: int) -> tuple[tuple[tuple[float, ...], ...], tuple[float, ...]]:
+    """``(M, τ)`` of a :class:`~inbetween_cli.scene.model.Transform` for ``dim``-D CVs.
+
+    A ``matrix`` gives ``[M | τ]`` (dim × (dim + 1)); else ``M = s · Rot(θ)`` in the
+    first two coordinates (``s · I`` beyond) and ``τ = translate``.
+    """
+    matrix = getattr(transform, "matrix", None)
+    if matrix is not None:
+        m = np.array(matrix, dtype=np.float64)
+        lin, off = m[:dim, :dim], m[:dim, dim]
+    else:
+        angle = radians(float(transform.rotate))
+        c, s = np.cos(angle), np.sin(angle)
+        lin = np.eye(dim) * float(transform.scale)
+        lin[:2, :2] = float(transform.scale) * np.array([[c, -s], [s, c]])
+        translate = transform.translate or [0.0] * dim
+        off = np.array(translate, dtype=np.float64)
+    return tuple(tuple(float(v) for v in row) for row in lin), tuple(float(v) for v in off)
