@@ -1,6 +1,7 @@
 # make demo: set up .venv with what rendering needs and render the sample.
 # make test: also install the test tools and run the suite.
-# make check: lint, schemas and the suite (CI runs `make check test`: the suite runs once).
+# make check: lint, schema and sample staleness, then the suite (CI runs `make check test`:
+# make builds each target once, so the suite runs once). make types: mypy (not yet in check).
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
