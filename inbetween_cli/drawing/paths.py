@@ -339,12 +339,20 @@ def subpath_cvs(sub: Subpath, matrix: Array, tol: float = ARC_TOLERANCE) -> tupl
     """
     rows = [sub.start[None, :]]
     cur = sub.start
+    limit = 1e15
     for seg in sub.segments:
+        values = [seg.rx, seg.ry, *seg.end] if isinstance(seg, Arc) else seg.ravel().tolist()
+        if not all(math.isfinite(v) and abs(v) < limit for v in values) or not np.all(
+            np.abs(sub.start) < limit
+        ):
+            raise ValueError("coordinates out of range")
         part = arc_cubics(cur, seg, matrix[:, :2], tol) if isinstance(seg, Arc) else seg
         if part.shape[0]:
             rows.append(part)
             cur = part[-1]
     local = np.concatenate(rows)
+    if not np.all(np.isfinite(local)) or np.abs(local).max() >= limit:
+        raise ValueError("coordinates out of range")
     if local.shape[0] == 1:
         return None
     if sub.closed:
@@ -352,7 +360,11 @@ def subpath_cvs(sub: Subpath, matrix: Array, tol: float = ARC_TOLERANCE) -> tupl
         if np.abs(local[-1] - local[0]).max() > 1e-12 * size:
             local = np.concatenate([local, line_cubic(local[-1], local[0])])
         local = local[:-1]
-    return apply(matrix, local), sub.closed
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = apply(matrix, local)
+    if not np.all(np.isfinite(out)):
+        raise ValueError("coordinates out of range")
+    return out, sub.closed
 
 
 # ---------------------------------------------------------------- basic shapes

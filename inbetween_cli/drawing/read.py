@@ -432,7 +432,12 @@ def _add_shape(
     name = _curve_name(build, node)
     index = 0
     for sub in subs:
-        result = subpath_cvs(sub, matrix, tol)
+        try:
+            result = subpath_cvs(sub, matrix, tol)
+        except ValueError:
+            raise doc.error(
+                node, f"coordinates out of range (beyond ±{MAX_COORDINATE:g} px on the canvas)"
+            ) from None
         if result is None:
             continue
         cvs, closed = result
