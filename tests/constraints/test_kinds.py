@@ -1,0 +1,178 @@
+"""Part kinds live in one module each: a made-up kind, written and registered here alone,
+goes through the checker, detection, the report and snap.
+
+The made-up kind is ``level``: ``a`` is at the height of ``b`` plus ``rise``,
+``a_y = b_y + rise``, an affine map of the CVs (linear when ``rise = 0``).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterator
+from dataclasses import dataclass
+from types import SimpleNamespace
+from typing import Any, get_args
+
+import numpy as np
+import pytest
+
+from inbetween_cli import pipeline, snap
+from inbetween_cli.constraints import criteria
+from inbetween_cli.constraints.criteria import Criterion
+from inbetween_cli.constraints.evaluate import Evaluator
+from inbetween_cli.constraints.kinds import PART_KINDS, SCENE_KINDS, NoParams, PairPart, expands, register
+from inbetween_cli.constraints.kinds.base import Array
+from inbetween_cli.constraints.parts import Builder, ConstraintSpec, expand
+from inbetween_cli.report import to_json, to_markdown
+from inbetween_cli.scene.model import Constraint, CurveRef, Scene
+from inbetween_cli.timeline import Rig
+
+from ._scenes import ATTACH, mickey, validated
+
+
+@dataclass(frozen=True, kw_only=True)
+class LevelPart(PairPart[NoParams]):
+    """``a_y = b_y + rise``."""
+
+    kind = "level"
+    unit = "scene units"
+    rise: float = 0.0
+
+    @classmethod
+    def default_tolerance(cls, point_tolerance: float) -> float:
+        return point_tolerance
+
+    def params(self, ev: Evaluator) -> NoParams:
+        return NoParams()
+
+    def residual(self, ev: Evaluator, idx: slice | Array, params: NoParams) -> Array:
+        return np.abs(ev.side(self.a, 0, idx)[:, 1] - ev.side(self.b, 0, idx)[:, 1] - self.rise)
+
+    def linear(self, ev: Evaluator, params: NoParams) -> Criterion:
+        if self.rise:
+            return criteria.affine(ev, self, "a level with a rise: an affine map")
+        return Criterion(True, "a level is a linear map of the CVs (made up in test_kinds)")
+
+    def snap_target(self, plan: object, rig: Rig, t: float) -> tuple[Array, Array]:
+        row, eb = self.snap_sides(rig, t)
+        ea = row @ rig.curves[self.a.curve].cvs(np.array([t]))[0]
+        return row, np.array([ea[0], eb[1] + self.rise])
+
+
+def _level(builder: Builder, c: Any) -> list[LevelPart]:
+    a, b = builder.where(c.a), builder.where(c.b)
+    tol = builder.tol(LevelPart, c.tolerance, LevelPart.unit)
+    return [LevelPart(label=f"level: {a.text} with {b.text}", tolerance=tol, a=a, b=b, rise=c.rise)]
+
+
+@pytest.fixture
+def level() -> Iterator[None]:
+    """Register the made-up kind for one test (the registry is global)."""
+    register(LevelPart)
+    expands("level")(_level)
+    yield
+    del PART_KINDS["level"], SCENE_KINDS["level"]
+
+
+def level_constraint(a: str, b: str, rise: float = 0.0) -> SimpleNamespace:
+    """A scene constraint of the made-up kind (the scene model admits only its own kinds)."""
+    return SimpleNamespace(
+        kind="level",
+        name=f"level-{a}-{b}".replace(" ", ""),
+        a=CurveRef(curve=a.split()[0], at=a.split()[1]),
+        b=CurveRef(curve=b.split()[0], at=float(b.split()[1])),
+        tolerance=None,
+        rise=rise,
+    )
+
+
+def with_levels(monkeypatch: pytest.MonkeyPatch, module: Any, *levels: SimpleNamespace) -> None:
+    """Make ``module.expand`` add the made-up constraints after the scene's own."""
+
+    def more(scene: Scene) -> tuple[ConstraintSpec, ...]:
+        builder = Builder(scene)
+        extra = [builder.expand(len(scene.constraints) + i, c) for i, c in enumerate(levels)]
+        return expand(scene) + tuple(extra)
+
+    monkeypatch.setattr(module, "expand", more)
+
+
+def test_made_up_kind_goes_through_check_detection_and_report(
+    level: None, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    s = validated(mickey([ATTACH]))
+    # nose's start is on head at 1.5 at every key: the same point, so the same height
+    with_levels(
+        monkeypatch,
+        pipeline,
+        level_constraint("nose start", "head 1.5"),
+        level_constraint("nose end", "head 0"),
+    )
+    checked = pipeline.check(s, "test", pipeline.plan(s))
+    attach, same, other = checked.results
+    assert attach.verdict == "guaranteed"
+    (part,) = same.parts
+    assert (same.kind, part.kind, part.unit) == ("level", "level", "scene units")
+    assert same.verdict == "guaranteed", {k: c.reason for k, c in part.criteria.items()}
+    assert part.criteria["linear"].reason == "a level is a linear map of the CVs (made up in test_kinds)"
+    assert "nose and head interpolate their CVs with the same weights" in part.criteria["conformity"].reason
+    assert part.frame_residuals.shape == (49,) and np.all(part.frame_residuals < 1e-9)
+    assert part.positions is not None and part.positions.shape == (49, 2)  # the overlay's marker
+    (far,) = other.parts
+    assert other.verdict == "broken-at-keys"
+    assert far.worst_key_residual > 1.0
+    assert far.criteria["keys"].reason.startswith("fails at the key t=")
+
+    report = json.loads(to_json(checked.report))
+    assert [c["kind"] for c in report["constraints"]] == ["attach", "level", "level"]
+    assert report["constraints"][1]["parts"][0]["label"] == "level: nose at start with head at 1.5"
+    assert report["summary"]["guaranteed"] == 2 and report["summary"]["broken-at-keys"] == 1
+    assert "- **level: nose at end with head at 0**: broken-at-keys" in to_markdown(checked.report)
+
+
+def test_made_up_affine_kind_asks_the_weights(level: None, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A kind can lean on the shared criteria: an affine map needs weights that sum to one."""
+    data = mickey([ATTACH])
+    for key in data["curves"]["nose"]["keys"]:
+        key["cvs"] = (np.array(key["cvs"]) + [0.0, 7.0]).tolist()  # nose 7 px lower: a rise of 7
+    s = validated(data)
+    with_levels(monkeypatch, pipeline, level_constraint("nose start", "head 1.5", rise=7.0))
+    r = pipeline.check(s, "test", pipeline.plan(s)).results[-1]
+    assert r.verdict == "guaranteed"
+    assert "an affine map; every frame's weights sum to one" in r.parts[0].criteria["linear"].reason
+
+
+def test_snap_asks_the_made_up_kind(level: None, monkeypatch: pytest.MonkeyPatch) -> None:
+    data = mickey([ATTACH])
+    s = validated(data)
+    lift = level_constraint("nose end", "head 0")
+    with_levels(monkeypatch, snap, lift)
+    keys, moves = snap.snap_keys(s)
+    assert moves and {m.curve for m in moves} == {"nose"}
+    before = np.array([k.cvs for k in s.curves["nose"].keys])
+    assert np.array_equal(keys["nose"][..., 0], before[..., 0])  # only heights moved
+    for name, curve in data["curves"].items():
+        for k, key in enumerate(curve["keys"]):
+            key["cvs"] = keys[name][k].tolist()
+    moved = validated(data)
+    with_levels(monkeypatch, pipeline, lift)
+    attach, r = pipeline.check(moved, "test", pipeline.plan(moved)).results
+    assert r.parts[0].criteria["keys"].ok and r.parts[0].worst_key_residual < 1e-9
+    assert attach.verdict == "guaranteed"  # the nose's start did not move
+
+
+def test_a_kind_name_is_taken_once(level: None) -> None:
+    @dataclass(frozen=True, kw_only=True)
+    class Other(LevelPart):
+        kind = "level"
+
+    with pytest.raises(ValueError, match="part kind 'level' is already LevelPart"):
+        register(Other)
+    with pytest.raises(ValueError, match="'level' already expands"):
+        expands("level")(lambda b, c: [])
+
+
+def test_every_scene_kind_has_an_expansion() -> None:
+    kinds = {get_args(m.model_fields["kind"].annotation)[0] for m in get_args(get_args(Constraint)[0])}
+    assert kinds <= set(SCENE_KINDS)
+    assert {"point", "derivative", "angle", "distance", "area", "inside", "outside"} <= set(PART_KINDS)
