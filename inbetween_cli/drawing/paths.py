@@ -21,7 +21,7 @@ from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
-from svgelements import SVGLexicalParser
+from svgelements import SVGLexicalParser  # type: ignore[import-untyped]
 
 #: Largest distance (canvas px) between an elliptical arc and its cubic approximation.
 ARC_TOLERANCE = 0.01
@@ -111,8 +111,8 @@ class _Builder:
             return self.initial.copy()
         if value is None:
             raise ValueError("a number is missing")
-        x, y = value  # type: ignore[misc]
-        return np.array([float(x), float(y)])
+        pair: tuple[float, float] = value  # type: ignore[assignment]
+        return np.array([float(pair[0]), float(pair[1])])
 
     def _sub(self) -> Subpath:
         if self.cur is None or self.initial is None:
@@ -336,6 +336,11 @@ def subpath_cvs(sub: Subpath, matrix: Array, tol: float = ARC_TOLERANCE) -> tupl
     A closed subpath whose last segment does not end on its start gets the closing line
     (elevated); one that does (as the tool's own frames write it) gets none. ``None`` for a
     subpath with no segment.
+
+    Raises
+    ------
+    ValueError
+        A coordinate that is not finite, or beyond 1e15 before or after the transform.
     """
     rows = [sub.start[None, :]]
     cur = sub.start

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from svgelements import Matrix
+from svgelements import Matrix  # type: ignore[import-untyped]
 
 from ..limits import Limits
 from .model import Curve, DrawingError, Drawings, Key, Style

@@ -122,9 +122,10 @@ def parse_color(text: str) -> tuple[str, float] | None:
     if not match:
         return None
     kind, a, b, c, alpha_text = match.groups()
-    alpha = 1.0 if alpha_text is None else parse_fraction(alpha_text)
-    if alpha is None:
+    parsed = 1.0 if alpha_text is None else parse_fraction(alpha_text)
+    if parsed is None:
         return None
+    alpha = parsed
     try:
         if kind.startswith("rgb"):
             r, g, bl = (round(_channel(v)) for v in (a, b, c))

@@ -11,8 +11,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from xml.parsers import expat
 
-import defusedxml
-import defusedxml.ElementTree
+import defusedxml  # type: ignore[import-untyped]
+import defusedxml.ElementTree  # type: ignore[import-untyped]
 
 from .model import DrawingError
 
