@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 
 import pytest
 
@@ -285,7 +286,10 @@ def test_tag_that_cannot_construct() -> None:
 
 
 def test_nesting_too_deep() -> None:
-    assert problems("a: " + "[" * 3000 + "\n") == ["scene.yaml:1:1: document is nested too deeply"]
+    [line] = problems("a: " + "[" * 3000 + "\n")
+    assert re.fullmatch(
+        r"scene\.yaml:1:\d+: nested deeper than 64 levels; raise it with --limit depth=N", line
+    )
     assert problems('{"a": ' + "[" * 3000 + "]" * 3000 + "}", "scene.json") == [
         "scene.json:1:1: document is nested too deeply"
     ]
@@ -683,3 +687,69 @@ def test_model_is_frozen_and_finite() -> None:
     with pytest.raises(Exception):  # noqa: B017 - pydantic's ValidationError for frozen models
         scene.canvas.width = 1  # type: ignore[misc]
     assert all(math.isfinite(v) for k in scene.curves["nose"].keys for cv in k.cvs for v in cv)
+
+
+# --- the fast YAML path ------------------------------------------------------------------------------
+
+
+def _tables(text: str, kind: str = "yaml", **kw) -> tuple:
+    src = parse(text, kind, **kw).resolve()
+    return src.data, src.positions, src.key_positions, src.spans
+
+
+SAMPLE_DIR = __import__("pathlib").Path(__file__).resolve().parents[2] / "samples"
+
+
+@pytest.mark.parametrize("sample", sorted(p.name for p in SAMPLE_DIR.glob("*.yaml")) + ["SCENE"])
+def test_number_lists_read_as_json_give_the_same_positions(sample, monkeypatch) -> None:
+    """Flow lists of numbers read in one json call: the same data, positions and spans."""
+    from inbetween_cli.scene import source
+
+    text = SCENE if sample == "SCENE" else (SAMPLE_DIR / sample).read_text(encoding="utf-8")
+    assert source._NUMBER_LISTS.search(text)
+    fast = _tables(text)
+    monkeypatch.setattr(source, "_NUMBER_LISTS", re.compile(r"(?!)"))
+    assert _tables(text) == fast
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "a: [1, 2]\nb: '[1, 2]'\nc: x [1, 2]\n",
+        "a: |\n  [1, 2]\nb: [[1, 2], [3, 4]] # c\n",
+        "a: hello\n  [1, 2]\n",
+        "a: &x [1, 2]\nb: *x\nc: [*x, [3]]\n",
+        "a: !!seq [1, 2]\n",
+        "{a: [1, 2], b: [[1.5e3, -0], [2, 3]]}\n",
+        "- [1, 2]\n- [3, 4]\n",
+    ],
+)
+def test_number_lists_in_any_context(text, monkeypatch) -> None:
+    from inbetween_cli.scene import source
+
+    fast = _tables(text)
+    monkeypatch.setattr(source, "_NUMBER_LISTS", re.compile(r"(?!)"))
+    assert _tables(text) == fast
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("[1, 2]: 3\n", "mapping keys must be plain scalars"),
+        ("a: !!set [1, 2]\n", "tag 'tag:yaml.org,2002:set' is not allowed in a scene file"),
+        ("a: [1, 2]\na: [3]\n", "duplicate key 'a'"),
+    ],
+)
+def test_number_list_errors_are_those_of_the_text(text, message) -> None:
+    with pytest.raises(SourceError) as info:
+        parse(text, "yaml")
+    assert info.value.message == message
+
+
+def test_the_c_and_python_parsers_agree(yaml_parser) -> None:
+    """Both paths give the same tables (the fixture runs each test with both)."""
+    from inbetween_cli.scene import source
+
+    assert _tables(SCENE, parser="python") == _tables(SCENE)
+    if yaml_parser == "libyaml":
+        assert source._c_parser() is not None
