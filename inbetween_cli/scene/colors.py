@@ -159,9 +159,7 @@ CSS_NAMES: dict[str, str] = {
 RGBA = tuple[int, int, int, int]
 
 _HEX = re.compile(r"#([0-9a-fA-F]{3,4}|[0-9a-fA-F]{6}|[0-9a-fA-F]{8})")
-_RGB = re.compile(
-    r"rgba?\(\s*(\d{1,3})\s*,\s*(\d{1,3})\s*,\s*(\d{1,3})\s*(?:,\s*([01](?:\.\d+)?|\.\d+)\s*)?\)"
-)
+_RGB = re.compile(r"rgba?\(\s*(\d+)\s*,\s*(\d+)\s*,\s*(\d+)\s*(?:,\s*([-+]?(?:\d+\.?\d*|\.\d+))\s*)?\)")
 
 
 def parse_color(text: str) -> RGBA | None:
@@ -189,9 +187,17 @@ def parse_color(text: str) -> RGBA | None:
         r, g, b, a = (int(digits[i : i + 2], 16) for i in range(0, 8, 2))
         return (r, g, b, a)
     match = _RGB.fullmatch(value)
-    if match and all(int(match.group(i)) <= 255 for i in (1, 2, 3)):
-        alpha = 255 if match.group(4) is None else round(float(match.group(4)) * 255)
-        return (int(match.group(1)), int(match.group(2)), int(match.group(3)), alpha)
+    if match:
+        r, g, b = (int(match.group(i)) for i in (1, 2, 3))
+        for name, part in zip("rgb", (r, g, b), strict=True):
+            if part > 255:
+                raise ValueError(f"{text!r}: {name} = {part} is outside 0..255")
+        if match.group(4) is None:
+            return (r, g, b, 255)
+        alpha = float(match.group(4))
+        if not 0.0 <= alpha <= 1.0:
+            raise ValueError(f"{text!r}: alpha {match.group(4)} is outside [0, 1]")
+        return (r, g, b, round(alpha * 255))
     raise ValueError(
         f"{text!r} is not a colour; use #rrggbb, #rgb, #rrggbbaa, rgb(r, g, b), a CSS name or none"
     )

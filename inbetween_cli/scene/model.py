@@ -74,7 +74,7 @@ class Canvas(Model):
     _bg = field_validator("background", mode="before")(_color)
 
 
-FrameNumber = Annotated[int, Field(ge=-LARGEST, le=LARGEST)]
+FrameNumber = Annotated[int, Field(strict=True, ge=-LARGEST, le=LARGEST)]
 
 
 class Timing(Model):

@@ -547,7 +547,7 @@ def test_background_colour_that_does_not_parse() -> None:
 def test_stroke_and_fill_colours_that_do_not_parse() -> None:
     text = edit(SCENE, '{stroke: "#222222", width: 2}', '{stroke: "rgb(300, 0, 0)", fill: 12, width: 2}')
     assert problems(text) == [
-        f"scene.yaml:18:21: curves.nose.style.stroke: 'rgb(300, 0, 0)' {COLOUR_HELP}",
+        "scene.yaml:18:21: curves.nose.style.stroke: 'rgb(300, 0, 0)': r = 300 is outside 0..255",
         "scene.yaml:18:45: curves.nose.style.fill: expected a colour string such as '#222222'",
     ]
 
@@ -753,3 +753,38 @@ def test_the_c_and_python_parsers_agree(yaml_parser) -> None:
     assert _tables(SCENE, parser="python") == _tables(SCENE)
     if yaml_parser == "libyaml":
         assert source._c_parser() is not None
+
+
+@pytest.mark.parametrize(
+    ("colour", "message"),
+    [
+        ("rgba(1, 2, 3, 1.5)", "'rgba(1, 2, 3, 1.5)': alpha 1.5 is outside [0, 1]"),
+        ("rgba(1, 2, 3, 2)", "'rgba(1, 2, 3, 2)': alpha 2 is outside [0, 1]"),
+        ("rgba(1, 2, 3, -0.5)", "'rgba(1, 2, 3, -0.5)': alpha -0.5 is outside [0, 1]"),
+        ("rgb(1, 256, 3)", "'rgb(1, 256, 3)': g = 256 is outside 0..255"),
+        ("rgba(1, 2, 1000, 0.5)", "'rgba(1, 2, 1000, 0.5)': b = 1000 is outside 0..255"),
+    ],
+)
+def test_colour_parts_out_of_range_are_located(colour, message) -> None:
+    text = edit(SCENE, '  background: "#ffffff"', f'  background: "{colour}"')
+    assert problems(text) == [f"scene.yaml:6:15: canvas.background: {message}"]
+
+
+@pytest.mark.parametrize(
+    "colour", ["rgba(1, 2, 3, 0)", "rgba(1, 2, 3, 1)", "rgba(1, 2, 3, 1.0)", "rgba(0, 0, 255, .25)"]
+)
+def test_alpha_at_the_ends_of_its_range(colour) -> None:
+    assert read_scene("scene.yaml", edit(SCENE, '  background: "#ffffff"', f'  background: "{colour}"')).scene
+
+
+@pytest.mark.parametrize(
+    ("frames", "message"),
+    [
+        ('["0", 24]', "scene.yaml:9:12: timing.frames[0]: expected a whole number, got '0'"),
+        ("[0, 2.0]", "scene.yaml:9:15: timing.frames[1]: expected a whole number, got 2.0"),
+        ("[true, 24]", "scene.yaml:9:12: timing.frames[0]: expected a whole number, got True"),
+    ],
+)
+def test_frame_numbers_are_strict_whole_numbers(frames, message) -> None:
+    """Like canvas.width and timing.on: no text, no 2.0, no booleans."""
+    assert problems(edit(SCENE, "  frames: [0, 24]", f"  frames: {frames}")) == [message]
