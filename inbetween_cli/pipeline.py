@@ -26,7 +26,7 @@ from .constraints.check import Checker, ConstraintResult
 from .constraints.parts import expand
 from .errors import RenderError
 from .limits import DEFAULT, LimitExceeded, Limits, exceeded
-from .outfolder.atomic import write_atomic
+from .outfolder.atomic import sync_folder, write_atomic
 from .outfolder.manifest import OutputFolder, sha256
 from .render.build import FrameBuilder
 from .render.frame import Frame, Marker
@@ -306,13 +306,15 @@ def _render_block(
             for fmt in job.formats:
                 name = frame_name(frame.number, fmt)
                 data = encode(frame, fmt)
-                write_atomic(os.path.join(out_dir, name), data)
+                write_atomic(os.path.join(out_dir, name), data, sync=False)
                 done.append((name, sha256(data)))
             if i % TRIM_EVERY == TRIM_EVERY - 1:
                 release_memory()
     except RenderError as err:  # disk full, no permission: the files done so far are recorded
         err.done = done  # type: ignore[attr-defined]
         raise
+    finally:
+        sync_folder(out_dir)  # the renames of the block's files, flushed once
     release_memory()
     return done
 

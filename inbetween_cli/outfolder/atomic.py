@@ -2,9 +2,15 @@
 
 :func:`write_atomic` writes the bytes to ``.inbetween-XXXXXXXX.tmp`` beside the target,
 flushes them to the disk (``fsync``), renames the temporary over the target and flushes
-the folder, so that after a crash or a power loss the target is absent, old or
-complete, never partial. Errors become :class:`~inbetween_cli.errors.RenderError`
-naming the file and the reason.
+the folder (:func:`sync_folder`), so that after a crash or a power loss the target is
+absent, old or complete, never partial, and once the call returns it stays. A caller
+writing many files into one folder (the frames of a block) may flush the folder once
+after them instead. Errors become :class:`~inbetween_cli.errors.RenderError` naming the
+file and the reason.
+
+``INBETWEEN_NO_FSYNC=1`` in the environment skips both flushes (the writes stay atomic
+for a crash of the process, not for a power loss): for scratch output on a slow disk,
+where an ``fsync`` can cost more than drawing the frame.
 
 A new file gets the permissions ``open()`` would give it: the temporary is created
 with mode ``0666`` and the kernel applies the process's umask (and any default ACL),
@@ -48,13 +54,18 @@ def _create_temporary(folder: str) -> tuple[int, str]:
     raise OSError(errno.EEXIST, "no unused temporary name", folder)
 
 
+def durable() -> bool:
+    """Whether writes are flushed to the disk (unless ``INBETWEEN_NO_FSYNC=1``)."""
+    return os.environ.get("INBETWEEN_NO_FSYNC", "") in ("", "0")
+
+
 def sync_folder(folder: str) -> None:
     """Flush ``folder``'s entries (a rename into it) to the disk, where the system can.
 
     POSIX only: Windows cannot open a folder as a file, and its renames are journaled.
     File systems that refuse to sync a folder (some network ones) are left as they are.
     """
-    if os.name != "posix":
+    if os.name != "posix" or not durable():
         return
     try:
         fd = os.open(folder, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
@@ -68,8 +79,12 @@ def sync_folder(folder: str) -> None:
         os.close(fd)
 
 
-def write_atomic(path: str, data: bytes) -> None:
-    """Write ``data`` to ``path`` so that ``path`` is absent, old or complete, even after a crash."""
+def write_atomic(path: str, data: bytes, *, sync: bool = True) -> None:
+    """Write ``data`` to ``path`` so that ``path`` is absent, old or complete, even after a crash.
+
+    ``sync=False`` leaves the folder's flush to the caller (:func:`sync_folder` once
+    after a batch of files); the file's own bytes are flushed before the rename anyway.
+    """
     folder = os.path.dirname(path) or "."
     tmp = None
     try:
@@ -80,13 +95,15 @@ def write_atomic(path: str, data: bytes) -> None:
         fd, tmp = _create_temporary(folder)
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
+            if durable():
+                fh.flush()
+                os.fsync(fh.fileno())
         if mode is not None:
             os.chmod(tmp, mode)
         os.replace(tmp, path)
         tmp = None
-        sync_folder(folder)
+        if sync:
+            sync_folder(folder)
     except OSError as err:
         raise RenderError(describe(err, path)) from None
     finally:

@@ -41,6 +41,7 @@ class _Recording:
 
 @pytest.fixture
 def recording(monkeypatch: pytest.MonkeyPatch) -> _Recording:
+    monkeypatch.delenv("INBETWEEN_NO_FSYNC", raising=False)
     proxy = _Recording()
     monkeypatch.setattr(atomic, "os", proxy)
     return proxy
@@ -97,3 +98,36 @@ def test_a_replaced_file_keeps_its_mode(tmp_path: Path, recording: _Recording) -
     atomic.write_atomic(str(target), b"new")
     assert target.read_bytes() == b"new"
     assert target.stat().st_mode & 0o7777 == 0o640
+
+
+def test_a_batch_flushes_its_folder_once(tmp_path: Path, recording: _Recording) -> None:
+    for i in range(3):
+        atomic.write_atomic(str(tmp_path / f"frame_{i:04d}.svg"), b"<svg/>", sync=False)
+    atomic.sync_folder(str(tmp_path))
+    expected = ["file", "rename"] * 3 + (["folder"] if os.name == "posix" else [])
+    assert recording.synced == expected
+
+
+def test_a_render_flushes_every_file_and_its_folder_once_a_block(
+    tmp_path: Path, recording: _Recording
+) -> None:
+    from inbetween_cli import pipeline
+    from inbetween_cli.scene.load import read_scene
+
+    text = (Path(__file__).resolve().parent.parent.parent / "samples" / "bouncing-ball.yaml").read_text()
+    scene = read_scene("ball.yaml", text).scene
+    job = pipeline.plan(scene, 0, 9, ("svg",))
+    pipeline.render(scene, str(tmp_path), job)
+    # ten frames and the manifest (saved with the frames pending, then complete)
+    assert recording.synced.count("file") == 10 + 2
+    # once for the block of frames, once for each save of the manifest
+    assert recording.synced.count("folder") == (3 if os.name == "posix" else 0)
+
+
+def test_no_fsync_for_scratch_output(
+    tmp_path: Path, recording: _Recording, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("INBETWEEN_NO_FSYNC", "1")
+    atomic.write_atomic(str(tmp_path / "a.txt"), b"x")
+    assert recording.synced == ["rename"]
+    assert (tmp_path / "a.txt").read_bytes() == b"x"
