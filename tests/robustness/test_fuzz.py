@@ -11,8 +11,9 @@ Every ``samples/*.yaml`` and ``samples/*.json`` is mutated by hypothesis, at two
   a key time by 1e-9, and write the result as YAML or JSON (duplicate keys included).
 
 Each mutant goes through ``inbetween validate`` in-process (click's CliRunner), and
-the valid ones also through ``render --format svg --frames A:A+2`` into a fresh
-folder (some with PNG too). The properties: the exit status is 0, 1 or 2; no
+the valid ones also through ``snap`` (whose output must validate again) and
+``render --format svg --frames A:A+2`` into a fresh folder (some with PNG too), JSON
+and YAML alike. The properties: the exit status is 0, 1 or 2; no
 exception escapes (``result.exception`` is ``None`` or ``SystemExit``, and with
 pytest's ``filterwarnings = error`` a numpy warning counts as one); nothing prints a
 traceback; on exit 2 every stderr line is located (``FILE:LINE:COLUMN: ...``,
@@ -173,6 +174,8 @@ SNIPPETS = [
     "\r",
     "\r\n",
     "\x85",
+    "\x80",
+    "\u0080\u00ff\u2603",
 ]
 ENCODINGS = ["utf-16", "utf-16-le", "utf-16-be", "utf-32", "utf-8-sig", "latin-1", "cp1252", "shift_jis"]
 
@@ -186,15 +189,20 @@ class Dup:
         self.pairs = pairs
 
 
-def to_json(value: Any) -> str:
+def to_json(value: Any, ascii: bool = True) -> str:
+    """JSON text of ``value``; with ``ascii=False`` non-ASCII characters are written raw."""
     if isinstance(value, Raw):
         return str(value)
     if isinstance(value, (dict, Dup)):
         pairs = value.pairs if isinstance(value, Dup) else list(value.items())
-        return "{" + ", ".join(f"{json.dumps(str(k))}: {to_json(v)}" for k, v in pairs) + "}"
+        return (
+            "{"
+            + ", ".join(f"{json.dumps(str(k), ensure_ascii=ascii)}: {to_json(v, ascii)}" for k, v in pairs)
+            + "}"
+        )
     if isinstance(value, list):
-        return "[" + ", ".join(to_json(v) for v in value) + "]"
-    return json.dumps(value)  # NaN and Infinity as Python writes them
+        return "[" + ", ".join(to_json(v, ascii) for v in value) + "]"
+    return json.dumps(value, ensure_ascii=ascii)  # NaN and Infinity as Python writes them
 
 
 class _Dumper(yaml.SafeDumper):
@@ -414,6 +422,14 @@ def exercise(file: Path, out: Path, render: bool, png: bool) -> Result:
             for frame in out.glob("frame_*.png"):
                 with Image.open(frame) as image:
                     image.load()
+    if checked.exit_code in (0, 1):
+        # snap needs every CV's position (JSON or YAML alike); what it writes must read back
+        snapped = out.parent / ("snapped" + file.suffix)
+        result = run("snap", str(file), "-o", str(snapped), "--force", "-q")
+        judge(result, str(file))
+        if result.exit_code in (0, 1) and snapped.exists():
+            again = run("validate", str(snapped), "-q")
+            assert again.exit_code in (0, 1), again.stderr
     elapsed = time.monotonic() - start
     assert elapsed < BOUND, f"took {elapsed:.1f} s"
     return checked
@@ -542,3 +558,28 @@ def test_no_tag_constructs_anything(tmp_path: Path, tag: str) -> None:
             assert "is not allowed in a scene file" in result.stderr, result.stderr
     assert not sentinel.exists()
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("sample", SAMPLES, ids=[p.name for p in SAMPLES])
+def test_raw_non_ascii_text_in_json_keeps_positions(
+    sample: Path, tmp_path_factory: pytest.TempPathFactory
+) -> None:
+    """Raw non-ASCII characters (U+0080 among them) in JSON strings: snap and validate never crash."""
+    data = _sample_data(sample)
+
+    @FUZZ
+    @given(
+        mutant=mutate_data(data),
+        name=st.text(st.characters(min_codepoint=0x80, max_codepoint=0x2FFF), min_size=1, max_size=8),
+    )
+    def check(mutant: Any, name: str) -> None:
+        if isinstance(mutant, dict) and isinstance(mutant.get("constraints"), list):
+            for c in mutant["constraints"]:
+                if isinstance(c, dict):
+                    c["name"] = name
+        folder = _scratch(tmp_path_factory)
+        file = folder / "scene.json"
+        file.write_text(to_json(mutant, ascii=False), encoding="utf-8")
+        exercise(file, folder / "out", False, False)
+
+    check()

@@ -788,3 +788,36 @@ def test_alpha_at_the_ends_of_its_range(colour) -> None:
 def test_frame_numbers_are_strict_whole_numbers(frames, message) -> None:
     """Like canvas.width and timing.on: no text, no 2.0, no booleans."""
     assert problems(edit(SCENE, "  frames: [0, 24]", f"  frames: {frames}")) == [message]
+
+
+def test_raw_non_ascii_json_keeps_positions() -> None:
+    """A raw U+0080 (which YAML refuses) in a JSON string: errors and spans stay located."""
+    constraint = (
+        '  "constraints": [{"kind": "point", "name": "\u0080\u2603", '
+        '"a": {"curve": "nose", "at": 0}, "b": {"curve": "nose", "at": 99}}],\n'
+    )
+    text = edit(SCENE_JSON, '  "curves": {\n', constraint + '  "curves": {\n')
+    line = text.splitlines().index(constraint.rstrip("\n")) + 1
+    column = constraint.index("99") + 1
+    assert problems(text, "scene.json") == [
+        f"scene.json:{line}:{column}: constraints[0].b.at: parameter 99 is outside the curve's range [0, 2]"
+    ]
+    source = parse(text, "json").resolve()
+    start, end = source.spans[("curves", "nose", "keys", 1, "cvs", 1, 0)]
+    assert text[start:end] == "10"
+    assert source.locate(("constraints", 0, "name")) == (line, constraint.index('"\u0080') + 1)
+
+
+def test_json_positions_of_every_value_match_the_yaml_walk() -> None:
+    """The JSON scanner gives each value the position where its text starts."""
+    source = parse(SCENE_JSON, "json").resolve()
+    lines = SCENE_JSON.splitlines()
+    assert len(source.spans) == 3 * 7 * 2 + 3 + 14  # every scalar
+    for path, (start, end) in source.spans.items():
+        value = json.loads(SCENE_JSON[start:end])
+        here = source.data
+        for part in path:
+            here = here[part]
+        assert value == here, path
+        line, column = source.positions[path]
+        assert lines[line - 1][column - 1 :].startswith(SCENE_JSON[start:end])
