@@ -65,14 +65,14 @@ samples-check: $(RUN_STAMP)
 # TODO: add `types` once mypy is clean
 check: lint schemas-check samples-check test
 
-bench: $(RUN_STAMP)
+bench: $(DEV_STAMP)
 	$(BIN)/python -m bench $(ARGS)
 
-bench-quick: $(RUN_STAMP)
+bench-quick: $(DEV_STAMP)
 	$(BIN)/python -m bench --quick
 
 # the stress scene as a Synfig .sif, timed in both tools; skips where synfig is absent
-bench-synfig: $(RUN_STAMP)
+bench-synfig: $(DEV_STAMP)
 	$(BIN)/python -m bench.synfig
 
 fuzz: $(DEV_STAMP)
