@@ -5,6 +5,8 @@ Bézier conversion, :attr:`CurveBasis.cubic_pieces`), so for linear methods the 
 points of all frames are ``W(t) @ (P ⊗ keys)``: the map is applied to the keys once,
 and each frame is one matrix product per group of curves. Curves of degree above 3
 are flattened per frame into line segments within :data:`FLATNESS` scene units.
+A B-spline with gaps (:attr:`CurveBasis.gaps`, known from its knots) is drawn as one
+subpath per connected piece (:attr:`FramePath.moves`).
 """
 
 from __future__ import annotations

@@ -123,3 +123,36 @@ def test_cubic_pieces_exact_for_degree_2_and_3(basis):
 @pytest.mark.parametrize("basis", [b for b in BASES if b.degree > 3], ids=_ids)
 def test_cubic_pieces_none_above_degree_3(basis):
     assert basis.cubic_pieces is None
+
+
+@pytest.mark.parametrize(
+    "basis",
+    [
+        CurveBasis("bspline", 3, 8, knots=(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2)),
+        CurveBasis("bspline", 2, 9, knots=(0, 0, 0, 1, 1, 1, 2, 2, 3, 3, 3, 3)),
+        CurveBasis("bspline", 3, 9, knots=(0, 0, 0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2)),  # multiplicity p + 2
+        CurveBasis("bspline", 1, 6, knots=(0, 0, 1, 1, 2, 3, 3, 4)),
+    ],
+    ids=_ids,
+)
+def test_path_rows_start_each_piece_after_a_gap(basis):
+    """At a knot of multiplicity above the degree the path starts again (no shared point)."""
+    assert basis.gaps
+    rng = np.random.default_rng(99)
+    cvs = rng.normal(size=(basis.count, 2))
+    per = 1 if basis.degree == 1 else 3
+    rows = basis.line_pieces if basis.degree == 1 else basis.cubic_pieces
+    assert rows is not None
+    assert rows.shape == (per * basis.segments + len(basis.runs), basis.count)
+    path = rows @ cvs
+    starts = (0, *basis.path_moves(per))
+    s = np.linspace(0, 1, 7)
+    for start, (first, stop) in zip(starts, basis.runs, strict=True):
+        for j in range(stop - first):
+            seg = path[start + per * j : start + per * j + per + 1]
+            ref = basis.matrix(np.full(s.shape, first + j), s) @ cvs
+            got = np.array([bezier.de_casteljau(seg, x) for x in s])
+            np.testing.assert_allclose(got, ref, rtol=0, atol=ATOL)
+    ends = basis.matrix(np.array(basis.gaps) - 1, np.ones(len(basis.gaps))) @ cvs
+    begins = basis.matrix(np.array(basis.gaps), np.zeros(len(basis.gaps))) @ cvs
+    assert (np.linalg.norm(ends - begins, axis=1) > 1e-3).all()  # a real jump

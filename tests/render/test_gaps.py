@@ -28,7 +28,7 @@ from tests.conftest import invoke
 #: Numbers are written with 3 decimals: a Bézier point of rounded CVs is within
 #: 5e-4 per coordinate of the exact one (its weights sum to one), under 1e-3 apart.
 ROUNDING = 1e-3
-HYP = settings(max_examples=80, deadline=None, derandomize=True, database=None)
+HYP = settings(max_examples=150, deadline=None, derandomize=True, database=None)
 
 #: The example of issue 8, item 3: two cubic pieces, nothing shared.
 EXAMPLE_KNOTS = [0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2]
@@ -121,7 +121,10 @@ def knot_vectors(draw: st.DrawFn) -> tuple[int, list[float]]:
     knots: list[float] = []
     for j, v in enumerate(values):
         ends = j in (0, len(values) - 1)
-        m = draw(st.integers(1, p + 2)) if not ends else draw(st.sampled_from([p + 1, p + 1, p + 2, 1, p]))
+        if ends:
+            m = draw(st.sampled_from([p + 1, p + 1, p + 2, 1, p]))
+        else:  # a gap (p + 1) half the time
+            m = draw(st.one_of(st.just(p + 1), st.integers(1, p + 2)))
         knots += [v / 4] * m
     n = len(knots) - p - 1
     assume(n >= p + 1 and knots[n] > knots[p])
