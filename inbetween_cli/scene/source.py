@@ -268,6 +268,8 @@ def _syntax_error(err: yaml.MarkedYAMLError, text: str, max_depth: int) -> Sourc
     problem = err.problem or err.context or "malformed YAML"
     if problem == "exceeded maximum nesting depth":  # libyaml's own limit (1,000)
         return SourceError(f"nested deeper than {max_depth} levels; raise it with --limit depth=N", line, col)
+    if "tab character" in problem:  # libyaml: "found a tab character that violates indentation"
+        return SourceError(_TAB, line, col)
     if "cannot start any token" in problem:
         if mark.index < len(text) and text[mark.index] == "\t":
             return SourceError(_TAB, line, col)

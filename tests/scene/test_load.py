@@ -821,3 +821,43 @@ def test_json_positions_of_every_value_match_the_yaml_walk() -> None:
         assert value == here, path
         line, column = source.positions[path]
         assert lines[line - 1][column - 1 :].startswith(SCENE_JSON[start:end])
+
+
+# --- syntax errors in plain words ------------------------------------------------------------------------
+
+
+def test_tab_in_indentation() -> None:
+    text = edit(SCENE, "  height: 240", "\theight: 240")
+    assert problems(text) == ["scene.yaml:5:1: YAML forbids tabs in indentation; use spaces"]
+
+
+def test_tab_in_indentation_deeper() -> None:
+    text = edit(SCENE, "    degree: 3", "  \t  degree: 3")
+    assert problems(text) == ["scene.yaml:17:3: YAML forbids tabs in indentation; use spaces"]
+
+
+def test_key_without_colon_before_another_key() -> None:
+    """``fps 24`` reads as text running into the next line's key: reported on its own line."""
+    text = edit(SCENE, "  fps: 24", "  fps 24")
+    assert problems(text) == ["scene.yaml:8:3: missing ':' after a key? ('fps 24' has none)"]
+
+
+def test_key_without_colon_at_the_end_of_a_mapping() -> None:
+    text = edit(SCENE, "  on: 1", "  on 1")
+    assert problems(text) == ["scene.yaml:10:3: missing ':' after a key? ('on 1' has none)"]
+
+
+def test_json_trailing_comma() -> None:
+    text = edit(SCENE_JSON, '"on": 1}', '"on": 1,}')
+    column = text.splitlines()[3].index("1,}") + 2
+    assert problems(text, "scene.json") == [
+        f"scene.json:4:{column}: trailing comma before '}}': JSON allows no comma after the last item"
+    ]
+
+
+def test_json_trailing_comma_in_a_list() -> None:
+    text = edit(SCENE_JSON, '"frames": [0, 24]', '"frames": [0, 24, ]')
+    column = text.splitlines()[3].index("24, ]") + 3
+    assert problems(text, "scene.json") == [
+        f"scene.json:4:{column}: trailing comma before ']': JSON allows no comma after the last item"
+    ]
