@@ -69,8 +69,8 @@ class Builder:
                 seg, local = resolve_param(at, basis.segments)
                 moving.append((float(time), seg + local))
             if len({u for _, u in moving}) == 1:  # the same parameter at every time: fixed
-                seg, local = basis.locate(np.array([moving[0][1]]))
-                return Where(ref.curve, f"{ref.curve} at {moving[0][1]:g}", int(seg[0]), float(local[0]))
+                segs, locals_ = basis.locate(np.array([moving[0][1]]))
+                return Where(ref.curve, f"{ref.curve} at {moving[0][1]:g}", int(segs[0]), float(locals_[0]))
             shown = ", ".join(f"{u:g} at t={t:g}" for t, u in moving)
             return Where(ref.curve, f"{ref.curve} at ({shown})", moving=tuple(moving))
         seg, local = resolve_param(ref.at, basis.segments)

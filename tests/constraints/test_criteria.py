@@ -1,4 +1,4 @@
-"""The four association criteria, each broken on its own (THEORY.md §4, §5).
+"""The four association criteria, each broken on its own (docs/theory.md).
 
 Every scene here satisfies its constraint at every key (unless the test is about
 the keys), so exactly one criterion fails; the verdict must say "not guaranteed"

@@ -1,5 +1,5 @@
 """Detection: every frame (and samples between) measured, for the constraints the
-theorem covers and those it does not (THEORY.md §3, §6)."""
+theorem covers and those it does not (docs/theory.md)."""
 
 from __future__ import annotations
 

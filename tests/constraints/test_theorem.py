@@ -1,4 +1,4 @@
-"""The inbetweening theorem (thesis §5.6, THEORY.md §4) as a property test.
+"""The inbetweening theorem (docs/theory.md; Hardock 1989, §5.6) as a property test.
 
 Random pairs of curves (any basis), random shared key times and per-key TCB/ease
 parameters, a random method that is linear in the data, and a random linear
@@ -17,6 +17,7 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from inbetween_cli.constraints.check import Checker
+from inbetween_cli.constraints.kinds import DerivativePart
 from inbetween_cli.constraints.parts import expand
 from inbetween_cli.scene.model import Curve
 from inbetween_cli.scene.rules import curve_basis
@@ -164,8 +165,8 @@ def snapped(data: dict[str, Any]) -> dict[str, Any]:
     rig = compile_scene(s)
     checker = Checker(rig, frame_numbers(s.timing), drawing_times(s.timing, frame_numbers(s.timing)), 0)
     for part in expand(s)[0].parts:
-        if part.kind == "derivative":
-            assume(abs(part.sigma(checker)) > 1e-2)  # type: ignore[attr-defined]
+        if isinstance(part, DerivativePart):
+            assume(abs(part.sigma(checker)) > 1e-2)
     keys, _ = snap_keys(s)
     for name, curve in data["curves"].items():
         for k, key in enumerate(curve["keys"]):
@@ -177,8 +178,8 @@ def snapped(data: dict[str, Any]) -> dict[str, Any]:
 @settings(max_examples=25, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(data=st.data())
 def test_linear_constraint_true_at_keys_holds_on_every_frame(kind: str, data: st.DataObject) -> None:
-    data = snapped(data.draw(linear_scenes(kind)))
-    (res,) = results(data, samples=2)
+    drawn = snapped(data.draw(linear_scenes(kind)))
+    (res,) = results(drawn, samples=2)
     for part in res.parts:
         failed = {k: c.reason for k, c in part.criteria.items() if not c.ok}
         assert part.verdict == "guaranteed", (part.label, failed)

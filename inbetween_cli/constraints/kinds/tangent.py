@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -16,7 +16,7 @@ if TYPE_CHECKING:
 Array = NDArray[np.float64]
 
 
-def tangent_floor(ev: Evaluator, part: PairPart[object], order: int) -> float:
+def tangent_floor(ev: Evaluator, part: PairPart[Any], order: int) -> float:
     """Magnitude below which a derivative counts as zero in relative residuals.
 
     ``floor = max(s · max_keys(|a^(k)|, |b^(k)|), 1e-300)`` with ``s`` the evaluator's
@@ -32,7 +32,7 @@ def tangent_floor(ev: Evaluator, part: PairPart[object], order: int) -> float:
 
 def zero_tangent_note(
     ev: Evaluator,
-    part: PairPart[object],
+    part: PairPart[Any],
     idx: Array,
     order: int,
     floor: float,
