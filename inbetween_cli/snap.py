@@ -4,7 +4,8 @@ For each curve (curves a constraint depends on first) and each of its keys, the
 linear parts whose ``a`` side is on that curve are stacked into ``A Δ = T - A X``
 (``A``: basis rows at the parts' parameters; ``T``: the targets computed from the
 ``b`` sides at the key's time) and solved for the minimum-norm change ``Δ``
-(:func:`~.geom.linmap.min_norm_correction`). Quantities inferred from the first key
+(:func:`~.geom.linmap.min_norm_correction`). Each part's kind gives its row and target
+(:meth:`~.constraints.kinds.base.Part.snap_target`). Quantities inferred from the first key
 (tangent scale ``σ``, angle rotation, distance offset) are taken from the scene as
 written. An angle or distance whose keys are within 1 % of its restricted form gets that
 form exactly (the first key's rotation and magnitude ratio, or offset, turned to
