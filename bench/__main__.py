@@ -274,6 +274,46 @@ def startup(repeat: int) -> float:
     return best(lambda: subprocess.run([exe, "--help"], check=True, stdout=subprocess.DEVNULL), repeat)
 
 
+#: Target of issue 8: a YAML scene loads in at most this many times the JSON time.
+YAML_RATIO = 1.5
+
+
+def yaml_vs_json(repeat: int) -> tuple[float, float, float, float]:
+    """Best times of the film-case scene (200 curves × 96 CVs × 5 keys, about 2 MB) as YAML
+    and as JSON: through ``inbetween validate -q`` (a fresh process) and through ``load_scene``.
+    """
+    import yaml
+
+    from inbetween_cli.scene.load import load_scene
+
+    class Dumper(yaml.SafeDumper):
+        pass
+
+    def flow_lists(dumper: yaml.SafeDumper, value: list[Any]) -> yaml.Node:
+        flow = all(not isinstance(v, dict) for v in value)  # cvs: [[x, y], ...] as users write
+        return dumper.represent_sequence("tag:yaml.org,2002:seq", value, flow_style=flow)
+
+    Dumper.add_representer(list, flow_lists)
+    data = stress_scene(n=200, k=96, m=5)
+    work = tempfile.mkdtemp(prefix="inbetween-bench-")
+    try:
+        as_yaml, as_json = os.path.join(work, "film.yaml"), os.path.join(work, "film.json")
+        with open(as_yaml, "w", encoding="utf-8") as fh:
+            fh.write(yaml.dump(data, Dumper=Dumper, sort_keys=False, width=1 << 30))
+        with open(as_json, "w", encoding="utf-8") as fh:
+            json.dump(data, fh)
+        command = [sys.executable, "-m", "inbetween_cli", "validate", "-q"]
+
+        def validate(path: str) -> Callable[[], None]:
+            return lambda: subprocess.run([*command, path], check=True, capture_output=True)
+
+        cli_yaml, cli_json = side_by_side(validate(as_yaml), validate(as_json), repeat)
+        load_yaml, load_json = side_by_side(lambda: load_scene(as_yaml), lambda: load_scene(as_json), repeat)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    return cli_yaml, cli_json, load_yaml, load_json
+
+
 def verdict(ok: bool) -> str:
     return "PASS" if ok else "FAIL"
 
@@ -360,6 +400,12 @@ def main(argv: list[str] | None = None) -> int:
             )
     finally:
         shutil.rmtree(work, ignore_errors=True)
+    cli_yaml, cli_json, load_yaml, load_json = yaml_vs_json(repeat)
+    print("== film-case scene (200 curves × 96 CVs × 5 keys) as YAML vs as JSON, in turns")
+    print(
+        f"  `inbetween validate -q`: YAML {cli_yaml:.2f} s, JSON {cli_json:.2f} s: {cli_yaml / cli_json:.2f}×"
+    )
+    print(f"  load_scene: YAML {load_yaml:.2f} s, JSON {load_json:.2f} s: {load_yaml / load_json:.2f}×")
     help_time = startup(5)
     print(f"\n== start-up: `inbetween --help` {help_time * 1000:.0f} ms (best of 5)\n")
 
@@ -401,6 +447,16 @@ def main(argv: list[str] | None = None) -> int:
             growth[1] <= RSS_GROWTH,
         ),
         (f"`inbetween --help` < {HELP_SECONDS:g} s", help_time, help_time < HELP_SECONDS),
+        (
+            f"YAML scene load ≤ {YAML_RATIO:g}× JSON, `inbetween validate`",
+            cli_yaml / cli_json,
+            cli_yaml / cli_json <= YAML_RATIO,
+        ),
+        (
+            f"YAML scene load ≤ {YAML_RATIO:g}× JSON, load_scene",
+            load_yaml / load_json,
+            load_yaml / load_json <= YAML_RATIO,
+        ),
     ]
     for name, value, ok in checks:
         print(f"  {verdict(ok)}  {name:<60} measured {value:.3g}")
