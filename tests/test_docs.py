@@ -61,11 +61,6 @@ def _repository_files() -> list[Path]:
     return [p for p in files if p.is_file() and "__pycache__" not in p.parts]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="code docstrings and messages still cite the theory file outside the repository; "
-    "remove this mark once they cite docs/theory.md",
-)
 def test_nothing_points_outside_the_repository() -> None:
     offenders = []
     for path in _repository_files():

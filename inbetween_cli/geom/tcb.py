@@ -11,7 +11,7 @@ corner). For key ``k`` with chords ``Δ₋ = ρ_k - ρ_{k-1}`` and ``Δ₊ = ρ_
     D^{in}_k = \\frac{(1-τ)(1-χ)(1+β)}{2} Δ₋ + \\frac{(1-τ)(1+χ)(1-β)}{2} Δ₊
 
 The thesis (§5.7) prints these with the continuity terms swapped relative to its own
-naming; we follow the 1984 paper (THEORY.md, correction 1). For unevenly spaced keys,
+naming; we follow the 1984 paper (docs/theory.md, "Kochanek–Bartels (TCB)"). For unevenly spaced keys,
 with ``N₋ = t_k - t_{k-1}`` and ``N₊ = t_{k+1} - t_k``, the outgoing tangent is scaled by
 ``2 N₊ / (N₋ + N₊)`` and the incoming one by ``2 N₋ / (N₋ + N₊)`` (the paper's step-size
 adjustment). Catmull–Rom is TCB with ``τ = χ = β = 0``.
