@@ -52,7 +52,7 @@ def keys_fail(t: float, residual: float, unit: str, tolerance: float) -> str:
 
 def moving_parameter(curve: str, text: str) -> str:
     """Criterion 1 fails: a parameter of ``curve`` moves between keys (``text``: ``nose at (...)``)."""
-    return f"the parameter of {curve} moves between keys {text.split(' at ', 1)[1]}: not one fixed linear map (thesis eq. B.1)"
+    return f'the parameter of {curve} moves between keys {text.split(" at ", 1)[1]}: not one fixed linear map (docs/theory.md, "What is not a linear map")'
 
 
 def weights_sum(text: str, deviation: float) -> str:

@@ -162,7 +162,7 @@ def test_validate_table_names_the_failing_criterion(tmp_path: Path) -> None:
     assert lines[1].endswith("3 constraints: 1 guaranteed, 1 observed, 1 violated, 0 broken-at-keys")
     assert any(line.split()[:3] == ["violated", "head-area", "area"] for line in lines)
     assert (
-        "      area: head encloses A₀: linear: an area is quadratic in the CVs, not a linear map (thesis §4.11)"
+        '      area: head encloses A₀: linear: an area is quadratic in the CVs, not a linear map (docs/theory.md, "What is not a linear map")'
         in lines
     )
     assert any(line.split()[:2] == ["guaranteed", "nose-on-head"] for line in lines)

@@ -81,7 +81,10 @@ class AreaPart(Part[AreaParams]):
 
     def linear(self, ev: Evaluator, params: AreaParams) -> Criterion:
         """Never: quadratic in the CVs."""
-        return Criterion(False, "an area is quadratic in the CVs, not a linear map (thesis §4.11)")
+        return Criterion(
+            False,
+            'an area is quadratic in the CVs, not a linear map (docs/theory.md, "What is not a linear map")',
+        )
 
 
 @expands("area")

@@ -68,7 +68,8 @@ class InclusionPart(Part[NoParams]):
     def linear(self, ev: Evaluator, params: NoParams) -> Criterion:
         """Never: an inequality."""
         return Criterion(
-            False, "inclusion is an inequality over every point of the curve, not a linear map (thesis §4.9)"
+            False,
+            'inclusion is an inequality over every point of the curve, not a linear map (docs/theory.md, "What is not a linear map")',
         )
 
 
