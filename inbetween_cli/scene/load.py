@@ -10,14 +10,15 @@ from __future__ import annotations
 import difflib
 import os
 from dataclasses import dataclass
+from types import SimpleNamespace
 from typing import Any
 
-from pydantic import ValidationError
+from pydantic import TypeAdapter, ValidationError
 
 from ..errors import Problem, SceneError
 from ..limits import DEFAULT, Limits, exceeded
 from . import rules
-from .model import Scene
+from .model import Constraint, Curve, Interpolation, Scene, Timing
 from .source import Path, Source, SourceError, parse
 
 #: Largest scene file read, in bytes (``--limit file-size=N``).
@@ -139,11 +140,64 @@ def validate(data: Any, source: Source, file: str) -> Scene:
             seen.add(name)
             line, col = source.locate(path, key=key)
             problems.append(Problem(file, line, col, name, _message(e)))
-        raise SceneError(problems) from None
+        for path, msg in _partial_rules(data):  # the parts that validated may have problems too
+            name = format_path(path)
+            if name not in seen:
+                seen.add(name)
+                problems.append(Problem(file, *source.locate(path), name, msg))
+        raise SceneError(_in_file_order(problems)) from None
     found = rules.check(scene)
     if found:
-        raise SceneError([Problem(file, *source.locate(path), format_path(path), msg) for path, msg in found])
+        raise SceneError(
+            _in_file_order(
+                [Problem(file, *source.locate(path), format_path(path), msg) for path, msg in found]
+            )
+        )
     return scene
+
+
+def _in_file_order(problems: list[Problem]) -> list[Problem]:
+    return sorted(problems, key=lambda p: (p.line, p.column))
+
+
+def _partial_rules(data: dict[str, Any]) -> list[tuple[Path, str]]:
+    """Cross-field problems of the curves, constraints and timing that validate alone."""
+
+    def valid(model: Any, value: Any) -> Any:
+        try:
+            return (
+                model.validate_python(value)
+                if isinstance(model, TypeAdapter)
+                else model.model_validate(value)
+            )
+        except ValidationError:
+            return None
+
+    curves_data = data.get("curves")
+    curves: dict[str, Curve] = {}
+    invalid: set[str] = set()
+    if isinstance(curves_data, dict):
+        for name, value in curves_data.items():
+            curve = valid(Curve, value)
+            if curve is None:
+                invalid.add(str(name))
+            else:
+                curves[str(name)] = curve
+    constraints_data = data.get("constraints")
+    constraints = []
+    if isinstance(constraints_data, list):
+        adapter = TypeAdapter(Constraint)
+        for index, value in enumerate(constraints_data):
+            constraint = valid(adapter, value)
+            if constraint is not None:
+                constraints.append((index, constraint))
+    timing = valid(Timing, data.get("timing"))
+    interpolation = valid(Interpolation, data.get("interpolation", {})) or Interpolation()
+    partial = SimpleNamespace(curves=curves, interpolation=interpolation)
+    try:
+        return rules.check_parts(partial, timing, constraints, frozenset(invalid))
+    except (AttributeError, KeyError, IndexError, TypeError, ValueError):  # pragma: no cover - best effort
+        return []
 
 
 def read_text(path: str, max_bytes: int = MAX_FILE_BYTES) -> str:

@@ -76,7 +76,7 @@ def check_curve(name: str, curve: Curve) -> list[tuple[Path, str]]:
         out.append((here + ("knots",), "knots apply to open B-splines only"))
     first = curve.keys[0]
     count = len(first.cvs)
-    dim = len(first.cvs[0]) if first.cvs else 0
+    dim = _usual_dimension(curve)
     for k, key in enumerate(curve.keys):
         kp = here + ("keys", k)
         if k and len(key.cvs) != count:
@@ -96,7 +96,7 @@ def check_curve(name: str, curve: Curve) -> list[tuple[Path, str]]:
                 out.append(
                     (
                         kp + ("cvs", i),
-                        f"expected {dim} coordinates like the first control vertex, got {len(cv)}",
+                        f"expected {dim} coordinates like the curve's other control vertices, got {len(cv)}",
                     )
                 )
         if k and key.t <= curve.keys[k - 1].t:
@@ -128,6 +128,22 @@ def check_curve(name: str, curve: Curve) -> list[tuple[Path, str]]:
         elif not knots[count] > knots[d]:
             out.append((here + ("knots",), f"the domain [knots[{d}], knots[{count}]] is empty"))
     return out
+
+
+def _usual_dimension(curve: Curve) -> int:
+    """The number of coordinates most of the curve's CVs have (2 or 3; ties: the first CV's).
+
+    One CV of the wrong size is then the one reported, not every CV that differs from it.
+    """
+    counts = {2: 0, 3: 0}
+    for key in curve.keys:
+        for cv in key.cvs:
+            if len(cv) in counts:
+                counts[len(cv)] += 1
+    first = curve.keys[0].cvs[0] if curve.keys[0].cvs else []
+    if counts[2] == counts[3]:
+        return len(first)
+    return 2 if counts[2] > counts[3] else 3
 
 
 def resolve_param(at: Any, segments: int) -> tuple[int, float]:
@@ -289,18 +305,42 @@ def check_natural(scene: Scene, name: str, curve: Curve) -> list[tuple[Path, str
     ]
 
 
+def _curve_names(c: Any) -> set[str]:
+    names = {r.curve for r in (getattr(c, "a", None), getattr(c, "b", None)) if r is not None}
+    return names | {
+        getattr(c, f) for f in ("joiner", "on", "curve", "of") if isinstance(getattr(c, f, None), str)
+    }
+
+
 def check(scene: Scene) -> list[tuple[Path, str]]:
-    """Every cross-field problem of ``scene``, in file order."""
+    """Every cross-field problem of ``scene``."""
+    return check_parts(scene, scene.timing, list(enumerate(scene.constraints)))
+
+
+def check_parts(
+    scene: Any, timing: Any, constraints: list[tuple[int, Any]], invalid: frozenset[str] = frozenset()
+) -> list[tuple[Path, str]]:
+    """Cross-field problems of the parts of a scene that are valid field by field.
+
+    ``scene`` needs ``curves`` (the valid curves) and ``interpolation``; ``timing`` may be
+    ``None``; ``constraints`` are ``(index, constraint)`` pairs; ``invalid`` names curves
+    that exist but did not validate. Constraints on a curve with problems (or an invalid
+    one) are not checked, every other constraint is.
+    """
     out: list[tuple[Path, str]] = []
-    first, last = scene.timing.frames
-    if last < first:
-        out.append(
-            (("timing", "frames"), f"empty frame range: last frame {last} is before first frame {first}")
-        )
+    if timing is not None:
+        first, last = timing.frames
+        if last < first:
+            out.append(
+                (("timing", "frames"), f"empty frame range: last frame {last} is before first frame {first}")
+            )
+    bad = set(invalid)
     for name, curve in scene.curves.items():
-        out.extend(check_curve(name, curve) or check_natural(scene, name, curve))
-    if out:
-        return out
-    for index, constraint in enumerate(scene.constraints):
-        out.extend(check_constraint(scene, index, constraint))
+        found = check_curve(name, curve) or check_natural(scene, name, curve)
+        if found:
+            bad.add(name)
+            out.extend(found)
+    for index, constraint in constraints:
+        if not _curve_names(constraint) & bad:
+            out.extend(check_constraint(scene, index, constraint))
     return out

@@ -861,3 +861,48 @@ def test_json_trailing_comma_in_a_list() -> None:
     assert problems(text, "scene.json") == [
         f"scene.json:4:{column}: trailing comma before ']': JSON allows no comma after the last item"
     ]
+
+
+# --- every independent mistake in one run ------------------------------------------------------------
+
+
+TWO_CURVES = (
+    SCENE
+    + """\
+  tail:
+    keys:
+      - t: 0
+        cvs: [[0, 0], [10, 5], [20, 5], [30, 0]]
+      - t: 0
+        cvs: [[0, 0], [10, 5], [20, 5], [30, 0]]
+constraints:
+  - {kind: point, a: {curve: tail, at: 0}, b: {curve: nose, at: 0}}
+  - {kind: point, a: {curve: nose, at: 9}, b: {curve: nose, at: 0}}
+"""
+)
+
+
+def test_schema_errors_do_not_hide_rule_errors() -> None:
+    """A schema error in one place, rule errors in a curve and a constraint elsewhere: all reported."""
+    text = edit(TWO_CURVES, "  width: 320", "  width: 0")
+    assert problems(text) == [
+        "scene.yaml:4:10: canvas.width: expected a number more than 0, got 0",
+        "scene.yaml:30:12: curves.tail.keys[1].t: key times must increase: t=0 duplicates the previous key's t=0",
+        "scene.yaml:34:40: constraints[1].a.at: parameter 9 is outside the curve's range [0, 2]",
+    ]
+
+
+def test_rule_errors_in_a_curve_do_not_hide_a_constraint_on_another() -> None:
+    assert problems(TWO_CURVES) == [
+        "scene.yaml:30:12: curves.tail.keys[1].t: key times must increase: t=0 duplicates the previous key's t=0",
+        "scene.yaml:34:40: constraints[1].a.at: parameter 9 is outside the curve's range [0, 2]",
+    ]
+
+
+def test_one_malformed_cv_gives_one_error() -> None:
+    """The first CV has a z: it is the odd one, not the six correct CVs after it."""
+    text = edit(SCENE, "        cvs: [[0, 0], [10, 5]", "        cvs: [[0, 0, 1], [10, 5]")
+    assert problems(text) == [
+        "scene.yaml:21:15: curves.nose.keys[0].cvs[0]: expected 2 coordinates like the curve's other "
+        "control vertices, got 3"
+    ]
