@@ -264,7 +264,8 @@ def _trimmer() -> Callable[[int], int] | None:
     try:
         import ctypes
 
-        return ctypes.CDLL(None).malloc_trim  # type: ignore[no-any-return]
+        trim: Callable[[int], int] = ctypes.CDLL(None).malloc_trim
+        return trim
     except (ImportError, OSError, AttributeError, TypeError):
         return None
 
