@@ -7,11 +7,17 @@ whichever of the two was loaded last.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 from click.testing import CliRunner, Result
 
 from inbetween_cli.cli import main
+
+# Renders in tests write scratch folders: skip the fsync of every file (about 7 ms each on
+# ext4), here and in the subprocesses the tests start. tests/output/test_atomic.py clears
+# it to test the flushes themselves.
+os.environ.setdefault("INBETWEEN_NO_FSYNC", "1")
 
 
 def invoke(*args: str | Path) -> Result:
