@@ -173,7 +173,12 @@ class Sequence:
 def check_raster(path: str, number: int, raster: Any, width: int, height: int) -> Raster:
     """``raster`` as a ``(height, width, 3 | 4)`` uint8 array, or a ValueError naming the frame."""
     array = np.asarray(raster)
-    if array.dtype != np.uint8 or array.ndim != 3 or array.shape[:2] != (height, width) or array.shape[2] not in (3, 4):
+    if (
+        array.dtype != np.uint8
+        or array.ndim != 3
+        or array.shape[:2] != (height, width)
+        or array.shape[2] not in (3, 4)
+    ):
         raise ValueError(
             f"{path}: frame {number}: raster must be ({height}, {width}, 3|4) uint8, "
             f"not {array.shape} {array.dtype}"

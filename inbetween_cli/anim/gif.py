@@ -158,6 +158,7 @@ class GifWriter:
         image = Image.frombytes("RGBA" if channels == 4 else "RGB", (w, h), np.ascontiguousarray(pixels))
         counts = self._counts
         for count, colour in image.getcolors(w * h) or []:
+            assert isinstance(colour, tuple)
             if channels == 4 and colour[3] < ALPHA_CUT:
                 self._transparent = True
                 continue
@@ -201,7 +202,10 @@ class GifWriter:
                     box = _changed(previous, indices) or (0, 0, 1, 1)
                 x0, y0, x1, y1 = box
                 image = Image.frombytes("P", (x1 - x0, y1 - y0), np.ascontiguousarray(indices[y0:y1, x0:x1]))
-                params: dict[str, Any] = {"duration": 10 * delay, "disposal": 2 if transparent is not None else 1}
+                params: dict[str, Any] = {
+                    "duration": 10 * delay,
+                    "disposal": 2 if transparent is not None else 1,
+                }
                 if transparent is not None:
                     params["transparency"] = transparent
                 for chunk in GifImagePlugin.getdata(image, (x0, y0), **params):
