@@ -94,6 +94,7 @@ def main() -> None:
     inbetween SCENE -o DIR          render every frame to SVG and PNG, with a report
     inbetween validate SCENE...     check files and constraints, write nothing
     inbetween snap SCENE -o FIXED   move keys onto their linear constraints
+    inbetween sheet SCENE -o PNG    draw the frames on one contact sheet
     inbetween report merge DIR...   combine the reports of shards
     inbetween schema                print the scene file's JSON Schema
     """
@@ -446,6 +447,125 @@ def snap(scene: str, out_file: str | None, in_place: bool, force: bool, quiet: b
             )
         click.echo(
             f"{'nothing moved' if not moves else f'{len(moves)} keys moved'}; wrote {target}", err=True
+        )
+
+
+@main.command()
+@click.argument("scene", type=click.Path(dir_okay=False))
+@click.option(
+    "-o",
+    "--output",
+    "out_file",
+    required=True,
+    type=click.Path(dir_okay=False),
+    help="The PNG file to write.",
+)
+@click.option(
+    "--frames",
+    "frames",
+    default=None,
+    metavar="A:B",
+    help="Only frames A..B (inclusive) of the scene's range.",
+)
+@click.option(
+    "--every",
+    type=click.IntRange(1),
+    default=1,
+    show_default=True,
+    help="Every Nth frame of the range, from its first.",
+)
+@click.option("--cols", type=click.IntRange(1, 1000), default=6, show_default=True, help="Cells per row.")
+@click.option(
+    "--cell-width",
+    type=click.IntRange(16, 4096),
+    default=240,
+    show_default=True,
+    help="Width of a cell's picture in pixels; its height keeps the canvas's aspect.",
+)
+@click.option(
+    "--onion",
+    type=click.IntRange(0, 100),
+    default=0,
+    show_default=True,
+    help="Ghost the N drawings before (red) and after (blue) each frame's.",
+)
+@click.option("--overlay", is_flag=True, help="Draw constraint points: green within tolerance, red not.")
+@_samples_option
+@_limit_option
+@click.option("--force", is_flag=True, help="Overwrite an existing output file.")
+@click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors.")
+def sheet(
+    scene: str,
+    out_file: str,
+    frames: str | None,
+    every: int,
+    cols: int,
+    cell_width: int,
+    onion: int,
+    overlay: bool,
+    samples: int,
+    limit: tuple[str, ...],
+    force: bool,
+    quiet: bool,
+) -> None:
+    """Draw SCENE's frames (or every Nth) on one contact sheet, a PNG of labelled cells.
+
+    Each cell is labelled with its frame number, and a "key" badge marks a frame whose
+    drawing time is a key time of some curve. With --overlay the title names each
+    constraint's verdict. Exit status 0 when the sheet is written (a violated
+    constraint does not change it), 2 for invalid input or output that cannot be
+    written. An existing file is never overwritten without --force.
+    """
+    import os
+
+    from .limits import LimitExceeded, exceeded
+    from .outfolder.atomic import write_atomic
+    from .pipeline import RenderPlan, check, overlay_markers, plan
+    from .review import sheet as contact
+    from .scene.load import read_scene
+    from .timeline import compile_scene
+
+    first, last = _frames_option(frames)
+    limits = _limits(limit)
+    if os.path.exists(out_file):
+        if os.path.abspath(out_file) == os.path.abspath(scene):
+            raise click.UsageError(f"{out_file} is the input scene")
+        if not force:
+            raise click.UsageError(f"{out_file} exists; use --force to overwrite it")
+    try:
+        loaded = read_scene(scene, limits=limits)
+        s = loaded.scene
+        span = _frame_span(s, first, last, frames, "drawing")
+        if span is None:
+            lo, hi = s.timing.frames
+            raise click.BadParameter(
+                f"{frames!r} selects no frame of the scene's range {lo}:{hi}", param_hint="--frames"
+            )
+        job = plan(s, first, last, (), limits=limits)
+        job = RenderPlan(job.frames[::every], job.times[::every], ())
+        count = int(job.frames.shape[0])
+        grid = contact.layout(count, cols, (s.canvas.width, s.canvas.height), cell_width, title=True)
+        if grid.width * grid.height > limits.pixels:
+            what = f"pixels in the sheet ({grid.width:,} × {grid.height:,})"
+            raise LimitExceeded(exceeded(what, grid.width * grid.height, limits.pixels, "pixels"))
+        title = f"{os.path.basename(scene)}: frames {span[0]}-{span[1]}"
+        title += f", every {every}" if every > 1 else ""
+        title += f", onion skin {onion} (before red, after blue)" if onion else ""
+        rig = compile_scene(s)
+        markers = None
+        if overlay:
+            checked = check(s, scene, job, samples, rig)
+            markers = overlay_markers(checked.results, job)
+            verdicts = "; ".join(f"{c.name} {c.verdict}" for c in checked.report.constraints)
+            title += f"; {verdicts}" if verdicts else ""
+        cells = contact.cells(s, rig, job.frames, job.times, onion, markers)
+        write_atomic(out_file, contact.encode_png(contact.contact_sheet(cells, grid, title)))
+    except InbetweenError as err:
+        _fail(err)
+    if not quiet:
+        click.echo(
+            f"wrote {out_file}: {count} frames in {grid.rows} × {grid.cols} cells, {grid.width} × {grid.height} pixels",
+            err=True,
         )
 
 
