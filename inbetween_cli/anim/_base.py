@@ -75,7 +75,7 @@ class Output:
             fd, self.tmp = atomic._create_temporary(self.folder)
         except OSError as err:
             raise RenderError(atomic.describe(err, path)) from None
-        self.file: IO[bytes] = os.fdopen(fd, "w+b")
+        self.file: IO[bytes] = os.fdopen(fd, "wb")  # seekable, to patch a header in place
 
     def write(self, data: bytes | bytearray | memoryview) -> None:
         """Append ``data``."""

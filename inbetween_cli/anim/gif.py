@@ -16,7 +16,8 @@ Timing: GIF delays are whole centiseconds. Frame ``k`` starts at
 ``round(100 · (k - first) / fps)`` cs and lasts until the next frame starts, so the
 rounding never accumulates (at 24 fps: 4, 4, 5, 4, 4, 5, … cs, 100 cs a second).
 Browsers show a delay under 2 cs as 10 cs, so a frame that would last less than 2 cs
-(above 50 fps) is replaced by the next one, which takes over its start. Identical
+(above 50 fps) is replaced by the next one, which takes over its start (the last
+one, by the one before it, which lasts to the end). Identical
 consecutive frames (held drawings, still scenes) become one longer frame.
 """
 
@@ -192,8 +193,10 @@ class GifWriter:
             pending: NDArray[np.uint8] | None = None
             pending_cs = 0
 
+            gce_at, gce_delay = -1, 0  # file offset and delay of the last frame's graphic control extension
+
             def emit(indices: NDArray[np.uint8], delay: int) -> None:
-                nonlocal previous
+                nonlocal previous, gce_at, gce_delay
                 from PIL import Image
 
                 if previous is None or transparent is not None:
@@ -208,7 +211,10 @@ class GifWriter:
                 }
                 if transparent is not None:
                     params["transparency"] = transparent
-                for chunk in GifImagePlugin.getdata(image, (x0, y0), **params):
+                chunks = GifImagePlugin.getdata(image, (x0, y0), **params)
+                assert chunks[0][:3] == b"!\xf9\x04"  # the graphic control extension: delay at +4
+                gce_at, gce_delay = out.file.tell(), delay
+                for chunk in chunks:
                     out.write(chunk)
                 previous = indices
 
@@ -225,7 +231,13 @@ class GifWriter:
                     emit(pending, start - pending_cs)
                     pending, pending_cs = indices, start
             assert pending is not None and self.seq.end is not None
-            emit(pending, max(MIN_DELAY, _centiseconds(self.seq, self.seq.end) - pending_cs))
+            last = _centiseconds(self.seq, self.seq.end) - pending_cs
+            if last >= MIN_DELAY or gce_at < 0:
+                emit(pending, max(MIN_DELAY, last))
+            else:  # too short to show: the frame before lasts until the end instead
+                out.file.seek(gce_at + 4)
+                out.write(struct.pack("<H", gce_delay + last))
+                out.file.seek(0, os.SEEK_END)
             out.write(b";")
         except BaseException:
             out.discard()

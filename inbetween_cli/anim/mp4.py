@@ -198,6 +198,11 @@ class Mp4Writer:
             if self._proc.poll() is None:
                 self._proc.kill()
             self._proc.wait()
+            if self._proc.stdin is not None:
+                try:
+                    self._proc.stdin.close()
+                except OSError:
+                    pass
         self._close_log()
         if self._out is not None:
             self._out.discard()
