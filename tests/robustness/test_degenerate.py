@@ -313,7 +313,7 @@ def test_natural_keys_close_but_not_too_close_render(tmp_path: Path) -> None:
         ),
         ("[4, 40]", "[-1e300, 40]", "curves.arc.keys[0].cvs[0][0]", "expected a number at least -1000000000"),
         ("{t: 20,", "{t: 1e12,", "curves.arc.keys[3].t", "expected a number at most 1000000000"),
-        ("frames: [0, 20]", "frames: [0, 1e400]", "timing.frames[1]", "expected a finite number, got inf"),
+        ("frames: [0, 20]", "frames: [0, 1e400]", "timing.frames[1]", "expected a whole number, got inf"),
         ("frames: [0, 20]", "frames: [-5000000000, 20]", "timing.frames[0]", "at least -1000000000"),
         ("width: 200", "width: 10000000000", "canvas.width", "expected a number at most 1000000000"),
     ],
