@@ -94,6 +94,7 @@ def main() -> None:
     inbetween SCENE -o DIR          render every frame to SVG and PNG, with a report
     inbetween validate SCENE...     check files and constraints, write nothing
     inbetween snap SCENE -o FIXED   move keys onto their linear constraints
+    inbetween import SVG -o SCENE   make a scene from key drawings (Inkscape layers)
     inbetween sheet SCENE -o PNG    draw the frames on one contact sheet
     inbetween report merge DIR...   combine the reports of shards
     inbetween schema                print the scene file's JSON Schema
@@ -567,6 +568,132 @@ def sheet(
             f"wrote {out_file}: {count} frames in {grid.rows} × {grid.cols} cells, {grid.width} × {grid.height} pixels",
             err=True,
         )
+
+
+def _times_option(value: str | None) -> list[float] | None:
+    if value is None:
+        return None
+    try:
+        times = [float(v) for v in value.split(",")]
+    except ValueError:
+        raise click.BadParameter(
+            f"{value!r}: expected key times T,T,..., e.g. 0,12,24", param_hint="--at"
+        ) from None
+    if not all(abs(t) < 1e9 for t in times):
+        raise click.BadParameter(f"{value!r}: key times are finite numbers", param_hint="--at")
+    return times
+
+
+@main.command("import")
+@click.argument("drawings", nargs=-1, required=True, type=click.Path(dir_okay=False))
+@click.option(
+    "-o",
+    "--output",
+    "out_file",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="The scene file to write.",
+)
+@click.option("--at", "at", default=None, metavar="T,T,...", help="Key times, in layer (or file) order.")
+@click.option(
+    "--fps",
+    type=click.FloatRange(min=0, min_open=True, max=1e6),
+    default=None,
+    help="Frames per second [24].",
+)
+@click.option(
+    "--into",
+    "into",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Replace the keys of the imported curves in this scene, keeping everything else.",
+)
+@click.option("--in-place", is_flag=True, help="With --into: overwrite that scene itself.")
+@click.option("--force", is_flag=True, help="Overwrite an existing output file.")
+@_limit_option
+@click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors and warnings.")
+def import_(
+    drawings: tuple[str, ...],
+    out_file: str | None,
+    at: str | None,
+    fps: float | None,
+    into: str | None,
+    in_place: bool,
+    force: bool,
+    limit: tuple[str, ...],
+    quiet: bool,
+) -> None:
+    """Make a scene from key drawings: SVG files (one Inkscape layer per key, or one file per key).
+
+    \b
+    Keys: each top-level Inkscape layer of one file (hidden ones too), its time from
+    the label (12, t=12, frame 12); or each file, its time from the last number in its
+    name (ball_012.svg is t=12); --at gives the times in layer (or file) order instead.
+    Curves are matched across keys by name: the element's inkscape:label (its name in
+    Inkscape's Objects panel), else its id; each further subpath is NAME-2, NAME-3, ...
+    Keys with different node counts are refined exactly (the drawing is unchanged) and
+    closed curves aligned in start and direction, so every key has the same CVs.
+
+    With --into SCENE the keys of the imported curves are replaced and everything else
+    is kept (constraints, other curves, comments; each key's tension, continuity, bias
+    and easing where the time matches); new curves are added. The drawings are never
+    overwritten; an existing output file only with --force (SCENE itself with --in-place).
+    See docs/import.md.
+    """
+    import os
+
+    from .drawing import read_drawings
+    from .importer import import_drawings, merge_into, scene_text, schema_reference
+    from .outfolder.atomic import write_atomic
+    from .scene.load import read_scene, read_text
+
+    times = _times_option(at)
+    limits = _limits(limit)
+    if into is None:
+        if in_place:
+            raise click.UsageError("--in-place needs --into SCENE")
+        if out_file is None:
+            raise click.UsageError("give -o SCENE.yaml (or --into SCENE --in-place)")
+        target = out_file
+    else:
+        if fps is not None:
+            raise click.UsageError("--fps is for a new scene; with --into the scene's timing is kept")
+        if in_place and out_file is not None and os.path.abspath(out_file) != os.path.abspath(into):
+            raise click.UsageError("give -o or --in-place, not both")
+        if not in_place and out_file is None:
+            raise click.UsageError("give -o NEW.yaml (or --in-place to overwrite SCENE)")
+        target = into if in_place else str(out_file)
+        if not in_place and os.path.abspath(target) == os.path.abspath(into):
+            raise click.UsageError(f"{target} is the scene given to --into; use --in-place to overwrite it")
+    for path in drawings:
+        if os.path.abspath(path) == os.path.abspath(target):
+            raise click.UsageError(f"{target} is an input drawing; it is never overwritten")
+    if not in_place and os.path.exists(target) and not force:
+        raise click.UsageError(f"{target} exists; use --force to overwrite it")
+    try:
+        read = read_drawings(drawings, at=times, limits=limits)
+        imported = import_drawings(read)
+        notes = list(imported.notes)
+        if into is None:
+            text = scene_text(imported, drawings, 24.0 if fps is None else fps, schema_reference(target))
+        else:
+            old_text = read_text(into, limits.file_size)
+            loaded = read_scene(into, old_text, limits)
+            text, more = merge_into(old_text, loaded.scene, into, imported)
+            notes += more
+        read_scene(target, text, limits)  # what is written reads back as a valid scene
+        for warning in read.warnings + notes:
+            click.echo(f"warning: {warning}", err=True)
+        write_atomic(target, text.encode("utf-8"))
+    except InbetweenError as err:
+        _fail(err)
+    except OSError as err:
+        _fail(InbetweenError(f"{target}: {err.strerror or err}"))
+    if not quiet:
+        for curve in imported.curves.values():
+            click.echo(curve.summary())
+        n = len(read.keys)
+        click.echo(f"wrote {target}: {len(imported.curves)} curves, {n} key{'s' if n != 1 else ''}", err=True)
 
 
 @main.group()
