@@ -38,7 +38,7 @@ MIN_WIDTH = 1.0
 def ghost_alphas(n: int) -> tuple[int, ...]:
     """Alpha bytes of the ghosts at distance ``1..n``: ``round(255 · NEAREST · (n + 1 - k) / n)``.
 
-    Strictly decreasing and above zero, e.g. ``(153, 77)`` for ``n = 2``.
+    Strictly decreasing and above zero, e.g. ``(153, 76)`` for ``n = 2``.
     """
     return tuple(round(255 * NEAREST * (n + 1 - k) / n) for k in range(1, n + 1))
 

@@ -188,16 +188,15 @@ def contact_sheet(cells: Iterable[Cell], grid: Layout, title: str = "") -> Any:
 
 
 def encode_png(image: Any) -> bytes:
-    """PNG bytes of a sheet: a palette of at most 256 colours, no dithering, no metadata.
+    """PNG bytes of a sheet: RGB, Pillow's encoder at its smallest (``optimize``), no metadata.
 
-    A sheet is line art on flat colours; its palette PNG is a few times smaller than
-    the RGB one. Quantising (fast octree) and Pillow's encoder are deterministic.
+    Not a palette: the anti-aliased edges give thousands of colours, and quantising
+    them to 256 moved the background and labels off their colours (fast octree
+    changed two thirds of the pixels of a mickey sheet, median cut some by 69 levels).
+    Pillow's encoder is deterministic for one version of it and of zlib.
     """
-    from PIL import Image
-
-    quantized = image.quantize(colors=256, method=Image.Quantize.FASTOCTREE, dither=Image.Dither.NONE)
     out = io.BytesIO()
-    quantized.save(out, format="PNG", optimize=True)
+    image.save(out, format="PNG", optimize=True)
     return out.getvalue()
 
 
