@@ -251,7 +251,8 @@ BAD = [
         "cv count",
         "[[8, 40], [18, 10], [38, 10], [44, 40]]",
         "[[8, 40], [18, 10], [38, 10]]",
-        ":10:21: curves.arc.keys[2].cvs: expected 4 control vertices as at t=0, got 3",
+        ":10:21: curves.arc.keys[2].cvs: expected 4 control vertices as at t=0, got 3"
+        "; or set `correspond: refine` on the curve to refine keys with fewer segments exactly",
     ),
     (
         "empty frame range",

@@ -21,9 +21,9 @@ from ..errors import RenderError
 from ..geom import trajectory
 from ..geom.bezier import FlattenLimitError, flatten
 from ..scene.colors import parse_color
-from ..scene.model import Scene, Style
+from ..scene.model import Curve, Scene, Style
 from ..timeline import Rig
-from .frame import Frame, FramePath, PathStyle
+from .frame import RGBA, Frame, FramePath, PathStyle
 
 Array = NDArray[np.float64]
 
@@ -38,7 +38,118 @@ def path_style(style: Style) -> PathStyle:
     fill = parse_color(style.fill) if style.fill is not None else None
     if style.width == 0:
         stroke = None
-    return PathStyle(stroke, float(style.width), fill)
+    return PathStyle(stroke, float(style.width), fill, style.cap, style.join, float(style.opacity))
+
+
+def key_styles(curve: Curve) -> list[Style]:
+    """Each key's style: the curve's, with the fields the key's own ``style`` sets over it."""
+    out = []
+    for key in curve.keys:
+        if key.style is None:
+            out.append(curve.style)
+        else:
+            given = {f: getattr(key.style, f) for f in key.style.model_fields_set}
+            out.append(curve.style.model_copy(update=given))
+    return out
+
+
+@dataclass(frozen=True)
+class StyleTrack:
+    """A curve's style over time, from the styles at its keys.
+
+    Colours (RGBA components in sRGB space, 0-255), widths and opacities are
+    interpolated linearly in time between the two neighbouring keys and held before
+    the first key and after the last; ``cap`` and ``join`` hold from the key at or
+    before the time (the first key's before it). A colour ``none`` at one of the two
+    keys interpolates as the other key's colour with alpha 0 (a fade); ``none`` at
+    both is ``none``. Interpolated colours are rounded to whole bytes.
+
+    Attributes
+    ----------
+    times : ndarray, shape (K,)
+    stroke, fill : ndarray, shape (K, 4)
+        RGBA of each key (zeros where ``none``).
+    stroke_none, fill_none : ndarray of bool, shape (K,)
+    width, opacity : ndarray, shape (K,)
+    caps, joins : tuple of str, length K
+    """
+
+    times: Array
+    stroke: Array
+    stroke_none: NDArray[np.bool_]
+    fill: Array
+    fill_none: NDArray[np.bool_]
+    width: Array
+    opacity: Array
+    caps: tuple[str, ...]
+    joins: tuple[str, ...]
+
+    @classmethod
+    def of(cls, curve: Curve) -> StyleTrack | None:
+        """The track of ``curve``, or ``None`` when no key has a style (a constant style)."""
+        if all(k.style is None for k in curve.keys):
+            return None
+        styles = key_styles(curve)
+
+        def colors(field: str) -> tuple[Array, NDArray[np.bool_]]:
+            values = [getattr(s, field) for s in styles]
+            rgba = [parse_color(v) if v is not None else (0, 0, 0, 0) for v in values]
+            return np.array(rgba, dtype=np.float64), np.array([v is None for v in values])
+
+        stroke, stroke_none = colors("stroke")
+        fill, fill_none = colors("fill")
+        return cls(
+            np.array([float(k.t) for k in curve.keys]),
+            stroke,
+            stroke_none,
+            fill,
+            fill_none,
+            np.array([float(s.width) for s in styles]),
+            np.array([float(s.opacity) for s in styles]),
+            tuple(s.cap for s in styles),
+            tuple(s.join for s in styles),
+        )
+
+    def at(self, t: Array) -> list[PathStyle]:
+        """The style at each of the times ``t`` (shape (m,)): a few numbers per time."""
+        last = self.times.shape[0] - 1
+        j = np.searchsorted(self.times, t, side="right")
+        i0, i1 = np.clip(j - 1, 0, last), np.clip(j, 0, last)
+        span = self.times[i1] - self.times[i0]
+        w = np.where(i1 > i0, (t - self.times[i0]) / np.where(span > 0, span, 1.0), 0.0)
+        width = (1 - w) * self.width[i0] + w * self.width[i1]
+        opacity = (1 - w) * self.opacity[i0] + w * self.opacity[i1]
+        stroke = _mix(self.stroke, self.stroke_none, i0, i1, w)
+        fill = _mix(self.fill, self.fill_none, i0, i1, w)
+        out = []
+        for m in range(t.shape[0]):
+            s = stroke[m] if stroke[m] is not None and width[m] != 0 else None
+            out.append(
+                PathStyle(
+                    s,
+                    float(width[m]),
+                    fill[m],
+                    self.caps[int(i0[m])],
+                    self.joins[int(i0[m])],
+                    float(opacity[m]),
+                )
+            )
+        return out
+
+
+def _mix(
+    rgba: Array, none: NDArray[np.bool_], i0: NDArray[np.intp], i1: NDArray[np.intp], w: Array
+) -> list[RGBA | None]:
+    """Colours between keys ``i0`` and ``i1`` at weights ``w`` (see :class:`StyleTrack`)."""
+    a, b = rgba[i0].copy(), rgba[i1].copy()
+    n0, n1 = none[i0], none[i1]
+    a[n0, :3] = b[n0, :3]  # none: the other key's colour, transparent
+    b[n1, :3] = a[n1, :3]
+    a[n0, 3] = 0.0
+    b[n1, 3] = 0.0
+    mixed = np.clip(np.rint((1 - w)[:, None] * a + w[:, None] * b), 0, 255).astype(np.int64).tolist()
+    gone = (n0 & n1) | (n0 & (w == 0)) | (n1 & (w == 1))
+    return [None if g else (c[0], c[1], c[2], c[3]) for g, c in zip(gone.tolist(), mixed, strict=True)]
 
 
 @dataclass(frozen=True)
@@ -71,6 +182,8 @@ class FrameBuilder:
         canvas = scene.canvas
         self.background = parse_color(canvas.background) if canvas.background is not None else None
         self.plans: dict[str, _CurvePlan] = {}
+        #: Curves whose keys carry styles: their style per frame (others keep ``plan.style``).
+        self.style_tracks: dict[str, StyleTrack] = {}
         for name, curve in rig.curves.items():
             basis = curve.basis
             cubic, line = basis.cubic_pieces, basis.line_pieces
@@ -83,6 +196,9 @@ class FrameBuilder:
             self.plans[name] = _CurvePlan(
                 name, kind, matrix, basis.closed, path_style(curve.source.style), matrix.shape[0], moves
             )
+            track = StyleTrack.of(curve.source)
+            if track is not None:
+                self.style_tracks[name] = track
         # for linear tracks, apply each path map to the keys once: points = W @ mapped
         self._mapped: list[tuple[trajectory.Track, tuple[str, ...], Array, tuple[int, ...]]] = []
         for group in rig.groups:
@@ -124,6 +240,7 @@ class FrameBuilder:
                     f"(t={times[i]:g}): its keys or their interpolation overflow"
                 )
         canvas = self.scene.canvas
+        styles = {name: track.at(times) for name, track in self.style_tracks.items()}
         for i, number in enumerate(numbers):
             paths = []
             for name, plan in self.plans.items():
@@ -146,7 +263,8 @@ class FrameBuilder:
                     # B-splines) leaves ~1e-13 gaps, which AGG strokes as a notch
                     pts = pts.copy()
                     pts[-1] = pts[0]
-                paths.append(FramePath(name, kind, pts, plan.closed, plan.style, moves))
+                style = styles[name][i] if name in styles else plan.style
+                paths.append(FramePath(name, kind, pts, plan.closed, style, moves))
             yield Frame(int(number), canvas.width, canvas.height, self.background, tuple(paths))
 
 

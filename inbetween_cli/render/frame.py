@@ -16,11 +16,19 @@ RGBA = tuple[int, int, int, int]
 
 @dataclass(frozen=True)
 class PathStyle:
-    """Stroke and fill; ``None`` means not drawn. Colours are ``(r, g, b, a)`` bytes."""
+    """Stroke and fill; ``None`` means not drawn. Colours are ``(r, g, b, a)`` bytes.
+
+    ``cap`` (butt, round, square) and ``join`` (miter, round, bevel) shape the stroke as
+    SVG's ``stroke-linecap`` and ``stroke-linejoin``; ``opacity`` in ``[0, 1]`` multiplies
+    the alpha of both colours.
+    """
 
     stroke: RGBA | None
     width: float
     fill: RGBA | None
+    cap: str = "butt"
+    join: str = "miter"
+    opacity: float = 1.0
 
 
 @dataclass(frozen=True)

@@ -18,8 +18,15 @@ import zlib
 
 import numpy as np
 
-from . import clip
-from .frame import Frame, FramePath
+from . import caps, clip
+from .frame import RGBA, Frame, FramePath
+
+
+def _alpha(color: RGBA | None, opacity: float) -> RGBA | None:
+    """``color`` with its alpha multiplied by ``opacity`` (the curve's opacity)."""
+    if color is None or opacity == 1.0:
+        return color
+    return (color[0], color[1], color[2], int(round(color[3] * opacity)))
 
 
 def _path(path: FramePath):  # type: ignore[no-untyped-def]
@@ -102,15 +109,25 @@ def raster(frame: Frame) -> tuple[bytes, str]:
     inside = not frame.paths or clip.within(np.concatenate([p.points for p in frame.paths]), safe)
     for path in frame.paths:
         style = path.style
-        brush = aggdraw.Brush(style.fill[:3], style.fill[3]) if style.fill else None
-        pen = aggdraw.Pen(style.stroke[:3], style.width, style.stroke[3]) if style.stroke else None
+        fill, stroke = _alpha(style.fill, style.opacity), _alpha(style.stroke, style.opacity)
+        brush = aggdraw.Brush(fill[:3], fill[3]) if fill else None
+        pen = aggdraw.Pen(stroke[:3], style.width, stroke[3]) if stroke else None
         if brush is None and pen is None:
             continue
         args = [a for a in (pen, brush) if a is not None]
-        if inside or clip.within(path.points, safe):
-            canvas.path(_path(path), *args)
-        else:  # reaches far outside the canvas: clipped first (see render.clip)
+        if not inside and not clip.within(path.points, safe):
+            # reaches far outside the canvas: clipped first (see render.clip)
             _draw_clipped(canvas, path, pen, brush, frame.width, frame.height)
+        elif pen is not None and (style.cap != "butt" or style.join != "miter"):
+            if brush is not None:
+                canvas.path(_path(path), pen, brush)  # the fill, as with a plain stroke
+            assert stroke is not None
+            strokes, extras = caps.outline(path.points, path.kind, path.closed, path.moves, style)
+            canvas.path(_agg_path(strokes), pen)
+            if extras:
+                canvas.path(_agg_path(extras), aggdraw.Brush(stroke[:3], stroke[3]))
+        else:
+            canvas.path(_path(path), *args)
     for marker in frame.markers:
         if not (-8 <= marker.x <= frame.width + 8 and -8 <= marker.y <= frame.height + 8):
             continue  # off the canvas (and AGG cannot place it there)

@@ -83,6 +83,12 @@ def _style_attributes(style: PathStyle) -> tuple[tuple[str, str], ...]:
         out.append(("stroke-width", fmt_numbers(np.array([style.width]))[0]))
         if stroke_opacity is not None:
             out.append(("stroke-opacity", stroke_opacity))
+        if style.cap != "butt":  # SVG's defaults are not written: older frames keep their bytes
+            out.append(("stroke-linecap", style.cap))
+        if style.join != "miter":
+            out.append(("stroke-linejoin", style.join))
+    if style.opacity != 1.0:
+        out.append(("opacity", fmt_numbers(np.array([style.opacity]))[0]))
     return tuple(out)
 
 

@@ -146,7 +146,12 @@ def validate(data: Any, source: Source, file: str) -> Scene:
                 seen.add(name)
                 problems.append(Problem(file, *source.locate(path), name, msg))
         raise SceneError(_in_file_order(problems)) from None
-    found = rules.check(scene)
+    curves, found, refined = refine_curves(scene.curves)
+    if refined:
+        scene = scene.model_copy(update={"curves": curves})
+        scene._refined = refined
+    failed = frozenset(str(path[1]) for path, _ in found)
+    found += rules.check_parts(scene, scene.timing, list(enumerate(scene.constraints)), failed)
     if found:
         raise SceneError(
             _in_file_order(
@@ -154,6 +159,61 @@ def validate(data: Any, source: Source, file: str) -> Scene:
             )
         )
     return scene
+
+
+def refine_curves(
+    curves: dict[str, Curve],
+) -> tuple[dict[str, Curve], list[tuple[Path, str]], dict[str, tuple[Any, ...]]]:
+    """Apply ``correspond: refine`` (:func:`.rules.refine_curve`) to every curve that has it.
+
+    Curves with problems of their own are left for :func:`.rules.check` to report.
+
+    Returns
+    -------
+    curves : dict
+        Every curve, refined where asked.
+    problems : list of (path, message)
+        Keys that cannot be refined (``curves.NAME.keys[i].cvs``).
+    refined : dict
+        ``{name: (KeyChange per key)}`` of the refined curves.
+    """
+    out = dict(curves)
+    problems: list[tuple[Path, str]] = []
+    refined: dict[str, tuple[Any, ...]] = {}
+    for name, curve in curves.items():
+        if curve.correspond != "refine" or rules.check_curve(name, curve):
+            continue
+        try:
+            out[name], refined[name] = rules.refine_curve(name, curve)
+        except ValueError as err:
+            text = str(err)
+            head, _, rest = text.partition(": ")
+            index = head[4:] if head.startswith("key ") else ""
+            if index.isdigit() and int(index) < len(curve.keys):
+                problems.append(
+                    (("curves", name, "keys", int(index), "cvs"), f"cannot refine this key: {rest}")
+                )
+            else:
+                problems.append((("curves", name, "correspond"), f"cannot refine the keys: {text}"))
+    return out, problems, refined
+
+
+def refinements(scene: Scene) -> dict[str, tuple[Any, ...]]:
+    """What ``correspond: refine`` did to each curve of a loaded scene.
+
+    ``{name: (KeyChange, ...)}``, one :class:`~inbetween_cli.geom.correspond.KeyChange`
+    per key, for every curve with ``correspond: refine``; empty for a scene not loaded
+    by :func:`validate` or without such curves.
+    """
+    return dict(scene._refined)
+
+
+def describe_refinement(scene: Scene, name: str) -> str:
+    """One line of what was refined in curve ``name``, e.g. ``key t=12 2 -> 4 segments``."""
+    changes = refinements(scene).get(name, ())
+    keys = scene.curves[name].keys
+    done = [f"key t={key.t:g} {c.describe()}" for key, c in zip(keys, changes, strict=True) if c.changed]
+    return "; ".join(done) if done else "the keys already correspond"
 
 
 def _in_file_order(problems: list[Problem]) -> list[Problem]:
@@ -191,11 +251,13 @@ def _partial_rules(data: dict[str, Any]) -> list[tuple[Path, str]]:
             constraint = valid(adapter, value)
             if constraint is not None:
                 constraints.append((index, constraint))
+    curves, refine_problems, _ = refine_curves(curves)
+    invalid |= {str(path[1]) for path, _ in refine_problems}
     timing = valid(Timing, data.get("timing"))
     interpolation = valid(Interpolation, data.get("interpolation", {})) or Interpolation()
     partial = SimpleNamespace(curves=curves, interpolation=interpolation)
     try:
-        return rules.check_parts(partial, timing, constraints, frozenset(invalid))
+        return refine_problems + rules.check_parts(partial, timing, constraints, frozenset(invalid))
     except (AttributeError, KeyError, IndexError, TypeError, ValueError):  # pragma: no cover - best effort
         return []
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import difflib
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator, model_validator
 from pydantic_core import PydanticCustomError
 
 from ..geom.trajectory import ENDS, METHODS
@@ -24,6 +24,9 @@ LARGEST = 1_000_000_000
 Number = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-LARGEST, le=LARGEST)]
 Unit = Annotated[float, Field(strict=True, ge=-1.0, le=1.0)]
 Ease = Annotated[float, Field(strict=True, ge=0.0, le=1.0)]
+Opacity = Annotated[float, Field(strict=True, ge=0.0, le=1.0)]
+Cap = Literal["butt", "round", "square"]
+Join = Literal["miter", "round", "bevel"]
 Method = Literal["step", "linear", "catmull-rom", "tcb", "natural", "clamped"]
 Ends = Literal["natural", "zero-velocity"]
 assert set(METHODS) == set(Method.__args__) and set(ENDS) == set(Ends.__args__)  # type: ignore[attr-defined]
@@ -111,6 +114,31 @@ class Style(Model):
         1.0, description="Stroke width in scene units."
     )
     fill: str | None = Field(None, description="Fill colour (closed curves), or none.")
+    cap: Cap = Field("butt", description="How open ends of the stroke look (SVG stroke-linecap).")
+    join: Join = Field("miter", description="How the stroke turns a corner (SVG stroke-linejoin).")
+    opacity: Opacity = Field(
+        1.0, description="The whole curve's opacity, multiplying the alpha of its stroke and fill colours."
+    )
+
+    _colors = field_validator("stroke", "fill", mode="before")(_color)
+
+
+class KeyStyle(Model):
+    """A key's override of its curve's style; unset fields take the curve's style.
+
+    Between two keys, colours (RGBA components), widths and opacities are interpolated
+    linearly in time; ``cap`` and ``join`` hold from the previous key. ``none`` as a
+    colour interpolates as the other key's colour with alpha 0.
+    """
+
+    stroke: str | None = Field(None, description="Stroke colour at this key, or none.")
+    width: Annotated[float, Field(strict=True, ge=0, allow_inf_nan=False)] | None = Field(
+        None, description="Stroke width at this key."
+    )
+    fill: str | None = Field(None, description="Fill colour at this key, or none.")
+    cap: Cap | None = None
+    join: Join | None = None
+    opacity: Opacity | None = None
 
     _colors = field_validator("stroke", "fill", mode="before")(_color)
 
@@ -125,6 +153,9 @@ class Key(Model):
     bias: Unit = Field(0.0, description="Kochanek–Bartels bias β (-1 ahead, 1 behind).")
     ease_in: Ease = Field(0.0, description="Slow down into this key (0 none, 1 stop).")
     ease_out: Ease = Field(0.0, description="Slow start out of this key (0 none, 1 from rest).")
+    style: KeyStyle | None = Field(
+        None, description="This key's style where it differs from the curve's (interpolated between keys)."
+    )
 
 
 class Curve(Model):
@@ -142,6 +173,11 @@ class Curve(Model):
     )
     style: Style = Style()
     interpolation: InterpolationOverride = InterpolationOverride()
+    correspond: Literal["refine", "none"] = Field(
+        "none",
+        description="refine: keys may have different CV counts (same basis and degree); keys with "
+        "fewer segments are refined exactly when the scene is loaded, closed curves aligned.",
+    )
     keys: list[Key] = Field(min_length=1)
 
     @property
@@ -401,3 +437,6 @@ class Scene(Model):
     )
     curves: dict[Annotated[str, Field(pattern=CURVE_NAME)], Curve] = Field(min_length=1)
     constraints: list[Constraint] = Field(default_factory=list)
+    #: What ``correspond: refine`` did when loading: ``{curve: (KeyChange, ...)}`` (see
+    #: :func:`inbetween_cli.scene.load.refinements`); not part of the file.
+    _refined: dict[str, Any] = PrivateAttr(default_factory=dict)

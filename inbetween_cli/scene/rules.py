@@ -79,11 +79,17 @@ def check_curve(name: str, curve: Curve) -> list[tuple[Path, str]]:
     dim = _usual_dimension(curve)
     for k, key in enumerate(curve.keys):
         kp = here + ("keys", k)
-        if k and len(key.cvs) != count:
+        if k and len(key.cvs) != count and curve.correspond == "refine":
+            why = expected_counts(curve, len(key.cvs))
+            if why:
+                out.append((kp + ("cvs",), why))
+                continue
+        elif k and len(key.cvs) != count:
             out.append(
                 (
                     kp + ("cvs",),
-                    f"expected {count} control vertices as at t={_fmt(first.t)}, got {len(key.cvs)}",
+                    f"expected {count} control vertices as at t={_fmt(first.t)}, got {len(key.cvs)}; "
+                    "or set `correspond: refine` on the curve to refine keys with fewer segments exactly",
                 )
             )
             continue
@@ -344,3 +350,37 @@ def check_parts(
         if not _curve_names(constraint) & bad:
             out.extend(check_constraint(scene, index, constraint))
     return out
+
+
+def refine_curve(name: str, curve: Curve) -> tuple[Curve, tuple[Any, ...]]:
+    """The curve with ``correspond: refine`` applied, and what was done to each key.
+
+    Every key is refined by :func:`inbetween_cli.geom.correspond.correspond` (exact
+    subdivision, so each key draws what it drew; closed curves get corresponding starts
+    and directions) and gets the refined CVs; an open B-spline gets the common explicit
+    knot vector. A curve without ``correspond: refine`` is returned as is, with no changes.
+
+    Raises
+    ------
+    ValueError
+        ``"key i: ..."`` when key ``i`` cannot be refined, or a problem of the whole curve.
+    """
+    if curve.correspond != "refine":
+        return curve, ()
+    from ..geom.correspond import correspond
+
+    knots = curve.knots if curve.basis == "bspline" and not curve.closed else None
+    result = correspond(
+        [k.cvs for k in curve.keys],
+        basis=curve.basis,
+        degree=curve.spline_degree,
+        closed=curve.closed,
+        knots=knots,
+    )
+    keys = [
+        key.model_copy(update={"cvs": cvs.tolist()}) for key, cvs in zip(curve.keys, result.keys, strict=True)
+    ]
+    update: dict[str, Any] = {"keys": keys}
+    if result.knots is not None:
+        update["knots"] = [float(v) for v in result.knots]
+    return curve.model_copy(update=update), result.changes

@@ -356,6 +356,7 @@ def test_cv_count_differs_between_keys() -> None:
     text = edit(SCENE, KEY2_CVS, "[[0, 4], [10, 9], [20, 9], [30, 4], [40, -1], [50, -1]]")
     assert problems(text) == [
         "scene.yaml:25:14: curves.nose.keys[2].cvs: expected 7 control vertices as at t=0, got 6"
+        "; or set `correspond: refine` on the curve to refine keys with fewer segments exactly"
     ]
 
 
