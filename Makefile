@@ -10,7 +10,7 @@ DEV_STAMP := $(VENV)/.installed-dev
 # extra arguments for `make bench`, e.g. make bench ARGS=--quick
 ARGS ?=
 
-.PHONY: demo test lint format types schemas schemas-check samples samples-check check bench bench-quick bench-synfig fuzz clean
+.PHONY: demo test lint format types schemas schemas-check samples samples-check docs-images check bench bench-quick bench-synfig fuzz clean
 
 # the tool and what rendering needs: `pip install -e .`
 $(RUN_STAMP): pyproject.toml
@@ -60,6 +60,12 @@ samples: $(RUN_STAMP)
 # fails when a committed sample is not what its generator makes: run `make samples`
 samples-check: $(RUN_STAMP)
 	$(BIN)/python -m tools.samples --check
+
+# the README's pictures (thesis Fig. 1.2 and 1.3), drawn by the tool itself; the suite fails
+# when they are stale (tests/review/test_docs_images.py reads the commands from here)
+docs-images: $(RUN_STAMP)
+	$(BIN)/inbetween sheet samples/mickey.yaml -o docs/images/mickey-sheet.png --overlay --every 12 --cols 5 --cell-width 200 --force -q
+	$(BIN)/inbetween sheet samples/mickey-b1.yaml -o docs/images/mickey-b1-sheet.png --overlay --every 12 --cols 5 --cell-width 200 --force -q
 
 # the cheap checks first, the suite last (it also fails on stale samples and schemas)
 # TODO: add `types` once mypy is clean
