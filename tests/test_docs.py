@@ -99,4 +99,5 @@ def test_docs_exist() -> None:
     names = {p.name for p in DOCS}
     for name in ("scene-format.md", "constraints.md", "report.md", "cli.md", "performance.md", "theory.md"):
         assert name in names
-    assert (ROOT / "docs" / "images" / "mickey-strip.png").is_file()
+    for image in ("mickey-sheet.png", "mickey-b1-sheet.png"):  # make docs-images
+        assert (ROOT / "docs" / "images" / image).is_file()
