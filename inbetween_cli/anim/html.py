@@ -36,6 +36,7 @@ from importlib import resources
 from typing import Any
 
 from ..errors import RenderError
+from ..render.frame import Frame
 from ._base import Output
 
 #: File name of the player in the output folder.
@@ -190,6 +191,21 @@ class HtmlPlayerWriter:
         )
         self._next = frame_number + duration
         self.count += duration
+
+    def add_frame(self, frame: Frame, duration: int = 1, overlay: Frame | None = None) -> None:
+        """:meth:`add` for a :class:`~inbetween_cli.render.frame.Frame` (and its overlay frame).
+
+        Both are written by :func:`~inbetween_cli.render.svg.to_svg`: the same text as
+        the ``frame_NNNN.svg`` files.
+        """
+        from ..render.svg import to_svg
+
+        if (frame.width, frame.height) != (self.width, self.height):
+            raise ValueError(
+                f"{self.path}: frame {frame.number} is {frame.width}×{frame.height}, "
+                f"the player {self.width}×{self.height}"
+            )
+        self.add(frame.number, to_svg(frame), None if overlay is None else to_svg(overlay), duration)
 
     def close(self, report: Any = None, series: dict[str, list[float | None]] | None = None) -> None:
         """Write the report and the residual series, the script, and rename over ``path``.
