@@ -354,7 +354,7 @@ def validate(
     import json
 
     from .pipeline import check, plan
-    from .scene.load import read_scene
+    from .scene.load import describe_refinement, read_scene, refinements
 
     first, last = _frames_option(frames)
     limits = _limits(limit)
@@ -389,6 +389,8 @@ def validate(
             click.echo(
                 f"{path}: ok: {len(s.curves)} curves, frames {s.timing.frames[0]}..{s.timing.frames[1]}"
             )
+            for name in refinements(s):
+                click.echo(f"  refined {name}: {describe_refinement(s, name)}")
         if report.constraints and (not quiet or status):
             for line in _table(report):
                 click.echo(line)
@@ -419,7 +421,7 @@ def snap(scene: str, out_file: str | None, in_place: bool, force: bool, quiet: b
     import os
 
     from .outfolder.atomic import write_atomic
-    from .scene.load import read_scene, read_text
+    from .scene.load import read_scene, read_text, refined_moves
     from .snap import rewrite, snap_keys
 
     if in_place and out_file is not None and os.path.abspath(out_file) != os.path.abspath(scene):
@@ -436,6 +438,9 @@ def snap(scene: str, out_file: str | None, in_place: bool, force: bool, quiet: b
         text = read_text(scene)
         loaded = read_scene(scene, text)
         keys, moves = snap_keys(loaded.scene)
+        refused = refined_moves(loaded.scene, moves)
+        if refused:
+            raise InbetweenError(refused)
         new_text = rewrite(text, loaded.source, loaded.scene, keys)
         write_atomic(target, new_text.encode("utf-8"))
     except InbetweenError as err:

@@ -213,7 +213,39 @@ def describe_refinement(scene: Scene, name: str) -> str:
     changes = refinements(scene).get(name, ())
     keys = scene.curves[name].keys
     done = [f"key t={key.t:g} {c.describe()}" for key, c in zip(keys, changes, strict=True) if c.changed]
-    return "; ".join(done) if done else "the keys already correspond"
+    if done:
+        return "; ".join(done)
+    same = all(c.matrix.shape[0] == c.matrix.shape[1] for c in changes)
+    return "the keys already correspond" if same else "the keys already correspond (knots made explicit)"
+
+
+def refined_moves(scene: Scene, moves: Any) -> str | None:
+    """Why ``inbetween snap`` cannot write ``moves``, or ``None`` when it can.
+
+    Snapping rewrites the CVs in the file; a curve whose keys ``correspond: refine``
+    changed when loading (any key's refinement is not the identity) has other CVs in
+    the file than the ones snapped, so a move on it is refused. Curves it left as
+    they are, and every other curve, snap as usual.
+    """
+    import numpy as np
+
+    changed = {
+        name
+        for name, changes in refinements(scene).items()
+        if any(
+            c.matrix.shape[0] != c.matrix.shape[1] or not np.array_equal(c.matrix, np.eye(c.matrix.shape[0]))
+            for c in changes
+        )
+    }
+    names = sorted({m.curve for m in moves} & changed)
+    if not names:
+        return None
+    return (
+        f"cannot snap {', '.join(repr(n) for n in names)}: `correspond: refine` refined "
+        f"{'its' if len(names) == 1 else 'their'} keys when loading ({describe_refinement(scene, names[0])}), "
+        "so the file's control vertices are not the ones snapped; write the refined keys into the file "
+        "(as `inbetween import` does) or remove `correspond: refine`, then snap"
+    )
 
 
 def _in_file_order(problems: list[Problem]) -> list[Problem]:
