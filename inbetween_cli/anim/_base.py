@@ -51,6 +51,21 @@ def raster_of(frame: Frame) -> Raster:
     return np.frombuffer(pixels, dtype=np.uint8).reshape(frame.height, frame.width, len(mode))
 
 
+def deflate(data: Any, level: int = 1) -> bytes:
+    """Zlib stream of ``data``, as the PNG writer compresses (zlib-ng when installed, else zlib).
+
+    Both are deterministic: the stream is a function of ``data`` and ``level`` for one
+    version of the library (see :func:`inbetween_cli.render.png._compress`).
+    """
+    try:
+        from zlib_ng import zlib_ng
+    except ImportError:  # pragma: no cover - zlib-ng comes with the PNG writer's dependencies
+        import zlib
+
+        return zlib.compress(data, level)
+    return bytes(zlib_ng.compress(data, level))
+
+
 def scratch(folder: str) -> IO[bytes]:
     """An anonymous read-write temporary in ``folder``, deleted when closed."""
     try:

@@ -9,7 +9,7 @@ temporary first anyway), then per frame an ``fcTL`` and its pixels (``IDAT`` for
 first frame, ``fdAT`` after), cropped to the box that changed since the previous
 frame (blend op *source*, dispose op *none*, so every pixel of the box, alpha
 included, is replaced). Rows use filter none and the project's deflate
-(:func:`~inbetween_cli.render.png._compress`), so the bytes are a function of the pixels.
+(:func:`._base.deflate`, as the PNG writer's), so the bytes are a function of the pixels.
 
 Timing: a frame from output frame ``a`` to ``b`` lasts ``(b - a) / fps`` seconds,
 written exactly as ``delay_num / delay_den`` when ``fps`` is a fraction ``p / q``
@@ -28,7 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..render.frame import Frame
-from ._base import Output, Raster, Sequence, check_raster, raster_of
+from ._base import Output, Raster, Sequence, check_raster, deflate, raster_of
 
 _SIGNATURE = b"\x89PNG\r\n\x1a\n"
 _U16 = 65535
@@ -135,8 +135,6 @@ class ApngWriter:
         self._out.write(_chunk(b"acTL", struct.pack(">II", 0, 0)))  # patched on close
 
     def _emit(self, pixels: NDArray[np.uint8], start: int, end: int) -> None:
-        from ..render.png import _compress
-
         out = self._out
         assert out is not None
         h, w = pixels.shape[:2]
@@ -151,7 +149,7 @@ class ApngWriter:
         box = pixels[y0:y1, x0:x1].reshape(y1 - y0, -1)
         rows = np.zeros((y1 - y0, box.shape[1] + 1), dtype=np.uint8)  # filter byte 0: none
         rows[:, 1:] = box
-        data = _compress(rows, 1)
+        data = deflate(rows, 1)
         if self._canvas is None:
             out.write(_chunk(b"IDAT", data))
         else:

@@ -31,7 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..render.frame import Frame
-from ._base import Output, Raster, Sequence, check_raster, raster_of, scratch
+from ._base import Output, Raster, Sequence, check_raster, deflate, raster_of, scratch
 
 #: A pixel is transparent in the GIF when its alpha is below this (GIF has 1-bit alpha).
 ALPHA_CUT = 128
@@ -147,8 +147,6 @@ class GifWriter:
         """Append ``frame``, shown ``duration`` output frames; ``raster`` is its drawing (drawn if None)."""
         from PIL import Image
 
-        from ..render.png import _compress
-
         self.seq.step(frame, duration)
         w, h = self.seq.width, self.seq.height
         pixels = raster_of(frame) if raster is None else check_raster(self.path, frame.number, raster, w, h)
@@ -168,7 +166,7 @@ class GifWriter:
                 counts[c] += count
             elif len(counts) < MAX_COUNTED:
                 counts[c] = count
-        data = _compress(np.ascontiguousarray(pixels), 1)
+        data = deflate(np.ascontiguousarray(pixels), 1)
         self._spill.write(_RECORD.pack(frame.number, duration, channels, len(data)))
         self._spill.write(data)
 

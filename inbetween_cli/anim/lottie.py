@@ -201,7 +201,7 @@ class LottieWriter:
         out = Output(self.path)
         try:
             head = (
-                f'{{"v":"{BODYMOVIN_VERSION}","ver":{SPEC_VERSION},"nm":{json.dumps(os.path.basename(self.path))},'
+                f'{{"v":"{BODYMOVIN_VERSION}","ver":{SPEC_VERSION},"nm":"inbetween",'
                 f'"fr":{fps},"ip":{seq.first},"op":{seq.end},"w":{seq.width},"h":{seq.height},'
                 f'"ddd":0,"assets":[],"layers":['
             )
