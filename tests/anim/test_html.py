@@ -357,3 +357,30 @@ def test_hostile_names_stay_text_in_the_page(browser, tmp_path):
     assert browser.find_element("css selector", "#constraints .name").get_property("textContent") == HOSTILE
     assert browser.title.startswith("</script><script>")
     assert not browser.find_elements("css selector", "#constraints b, #constraints i")
+
+
+def test_onion_skin_ghosts_drawings_not_frames_and_play_advances(browser, tmp_path):
+    """On twos, the neighbours of frame 4 are the drawings of frames 2 and 6, each shown for 2 frames."""
+    from selenium.webdriver.support.ui import WebDriverWait
+
+    target = tmp_path / "index.html"
+    w = HtmlPlayerWriter(str(target), width=64, height=48, fps=24)
+    for n in range(0, 8, 2):
+        w.add(n, to_svg(frame(n, on=2)), duration=2)
+    w.close()
+    browser.get(target.as_uri())
+    assert errors(browser) == []
+    assert browser.execute_script("return inbetweenPlayer.numbers") == list(range(8))
+    browser.execute_script("inbetweenPlayer.show(5)")
+    browser.find_element("id", "onion-n").clear()
+    browser.find_element("id", "onion-n").send_keys("1")
+    browser.find_element("id", "onion").click()
+    ghosts = browser.find_elements("css selector", "#stage > svg.ghost")
+    assert sorted((g.get_attribute("data-drawing"), g.get_attribute("class")) for g in ghosts) == [
+        ("2", "ghost prev"),
+        ("6", "ghost next"),
+    ]
+    browser.find_element("id", "play").click()
+    WebDriverWait(browser, 30).until(lambda d: frame_number(d) != "5")
+    browser.find_element("id", "play").click()
+    assert browser.find_element("id", "play").get_attribute("aria-label") == "play"
