@@ -92,9 +92,9 @@ class StyleTrack:
         styles = key_styles(curve)
 
         def colors(field: str) -> tuple[Array, NDArray[np.bool_]]:
-            values = [getattr(s, field) for s in styles]
-            rgba = [parse_color(v) if v is not None else (0, 0, 0, 0) for v in values]
-            return np.array(rgba, dtype=np.float64), np.array([v is None for v in values])
+            parsed = [parse_color(v) if v is not None else None for v in (getattr(s, field) for s in styles)]
+            rgba = [c if c is not None else (0, 0, 0, 0) for c in parsed]
+            return np.array(rgba, dtype=np.float64), np.array([c is None for c in parsed])
 
         stroke, stroke_none = colors("stroke")
         fill, fill_none = colors("fill")

@@ -40,8 +40,8 @@ Array = NDArray[np.float64]
 #: through AGG's ``conv_contour`` with width 0.5, an offset of 0.25 (measured: a 20 × 20
 #: square covers 419.9 pixels).
 FILL_GROWTH = 0.25
-#: A disc's quarter arcs as cubics: control distance ``k · r``.
-_KAPPA = 4.0 * (math.sqrt(2.0) - 1.0) / 3.0
+#: Largest distance, in pixels, between a disc's polygon and its circle.
+DISC_TOLERANCE = 0.01
 _TINY = 1e-12
 
 
@@ -85,16 +85,18 @@ def _subpath(seg_list: list[Array], closed: bool) -> Subpath:
 
 
 def _disc(c: Array, r: float) -> Subpath:
-    """A disc as four cubic arcs, counter-clockwise in x-y."""
-    x, y = float(c[0]), float(c[1])
-    k = _KAPPA * r
-    arcs = [
-        ((x + r, y + k), (x + k, y + r), (x, y + r)),
-        ((x - k, y + r), (x - r, y + k), (x - r, y)),
-        ((x - r, y - k), (x - k, y - r), (x, y - r)),
-        ((x + k, y - r), (x + r, y - k), (x + r, y)),
-    ]
-    return (x + r, y), list(arcs), True
+    """A disc of radius ``r`` (after aggdraw's growth), counter-clockwise in x-y.
+
+    A polygon, not cubic arcs: AGG flattens small arcs coarsely (a disc of radius 5
+    loses 9 % of its area). Its sides are within :data:`DISC_TOLERANCE` of the circle
+    and its area is the disc's (vertices a little outside the radius).
+    """
+    n = int(min(512, max(16, math.ceil(math.pi * math.sqrt(max(r, 1e-9) / (2 * DISC_TOLERANCE))))))
+    reach = r * math.sqrt(2 * math.pi / (n * math.sin(2 * math.pi / n)))  # polygon area = pi r^2
+    angles = 2 * math.pi * np.arange(n) / n
+    xs = (float(c[0]) + reach * np.cos(angles)).tolist()
+    ys = (float(c[1]) + reach * np.sin(angles)).tolist()
+    return (xs[0], ys[0]), [((x, y),) for x, y in zip(xs[1:], ys[1:], strict=True)], True
 
 
 def _bevel(at: Array, n_in: Array, n_out: Array) -> Subpath | None:
