@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..render.build import FrameBuilder
-from ..render.frame import Frame, Marker
+from ..render.frame import Frame, FramePath, Marker
 from ..render.png import raster
 from ..scene.model import Scene
 from ..timeline import Rig
@@ -103,19 +103,36 @@ def layout(count: int, cols: int, canvas: tuple[int, int], cell_width: int, titl
 
 
 def scale_frame(frame: Frame, width: int, height: int) -> Frame:
-    """``frame`` drawn on a ``width × height`` canvas: points, stroke widths and markers scaled.
+    """``frame`` drawn on a ``width × height`` canvas: everything on it scaled by ``width / frame.width``.
 
-    The scale is ``width / frame.width`` both ways (heights are rounded, see :func:`layout`).
+    Every tuple field of the frame is scaled item by item, so overlay layers the frame
+    gains later are scaled too: a :class:`FramePath` (curves, overlay paths) in its
+    points and stroke width; anything else with ``x`` and ``y`` (markers, glyphs,
+    labels) in those and in its ``size`` and ``width`` where it has them. The
+    rasteriser draws a :class:`Marker` at a fixed size in pixels, so the markers of
+    the constraint overlay stay as readable as on a frame. Heights are rounded (see
+    :func:`layout`).
     """
     s = width / frame.width
-    paths = tuple(
-        dataclasses.replace(
-            p, points=p.points * s, style=dataclasses.replace(p.style, width=p.style.width * s)
-        )
-        for p in frame.paths
+    changes: dict[str, Any] = {"width": width, "height": height}
+    for field in dataclasses.fields(frame):
+        value = getattr(frame, field.name)
+        if isinstance(value, tuple) and value:
+            changes[field.name] = tuple(_scaled(item, s) for item in value)
+    return dataclasses.replace(frame, **changes)
+
+
+def _scaled(item: Any, s: float) -> Any:
+    """One item of a frame scaled by ``s`` (see :func:`scale_frame`)."""
+    if isinstance(item, FramePath):
+        style = dataclasses.replace(item.style, width=item.style.width * s)
+        return dataclasses.replace(item, points=item.points * s, style=style)
+    if not (hasattr(item, "__dataclass_fields__") and hasattr(item, "x") and hasattr(item, "y")):
+        return item
+    names = {f.name for f in dataclasses.fields(item)}
+    return dataclasses.replace(
+        item, **{n: getattr(item, n) * s for n in ("x", "y", "size", "width") if n in names}
     )
-    markers = tuple(dataclasses.replace(m, x=m.x * s, y=m.y * s) for m in frame.markers)
-    return dataclasses.replace(frame, width=width, height=height, paths=paths, markers=markers)
 
 
 @lru_cache(maxsize=4)

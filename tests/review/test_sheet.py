@@ -5,12 +5,14 @@ from __future__ import annotations
 import io
 import subprocess
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pytest
 from PIL import Image
 
+from inbetween_cli.render.frame import Frame, FramePath, Marker, PathStyle
 from inbetween_cli.review import sheet
 from tests.conftest import invoke
 
@@ -219,3 +221,32 @@ def test_layout_arithmetic() -> None:
     assert grid.origin(4) == (1 + 201, 1 + 150 + sheet.LABEL_HEIGHT + 1)
     with pytest.raises(ValueError):
         sheet.layout(0, 3, (640, 480), 200)
+
+
+@dataclass(frozen=True)
+class _Glyph:
+    x: float
+    y: float
+    size: float
+    width: float
+    shape: str = "tick"
+
+
+@dataclass(frozen=True)
+class _FrameWithGlyphs(Frame):
+    glyphs: tuple[_Glyph, ...] = ()
+
+
+def test_scale_frame_scales_everything_drawn() -> None:
+    pts = np.array([[10.0, 20.0], [30.0, 40.0]])
+    path = FramePath("p", "line", pts, False, PathStyle((0, 0, 0, 255), 4.0, None))
+    frame = _FrameWithGlyphs(
+        3, 200, 100, None, (path,), (Marker(50.0, 60.0, True),), glyphs=(_Glyph(8.0, 6.0, 10.0, 2.0),)
+    )
+    small = sheet.scale_frame(frame, 100, 50)
+    assert (small.number, small.width, small.height) == (3, 100, 50)
+    np.testing.assert_array_equal(small.paths[0].points, pts / 2)
+    assert small.paths[0].style.width == 2.0
+    assert (small.markers[0].x, small.markers[0].y) == (25.0, 30.0)
+    assert isinstance(small, _FrameWithGlyphs)
+    assert small.glyphs == (_Glyph(4.0, 3.0, 5.0, 1.0),)
