@@ -244,7 +244,7 @@
     }
     label(L - 4, T + 8, fmt(axisTop), "end");
     label(L - 4, CH - B, fmt(axisBottom), "end");
-    label(L + 4, T + 10, (unit || "") + (log ? ", log scale" : ""), "start");
+    label((L + CW - R) / 2, CH - 6, (unit || "residual") + (log ? ", log scale" : ""), "middle");
     if (n) {
       label(L, CH - 6, "frame " + numbers[0], "start");
       label(CW - R, CH - 6, String(numbers[Math.min(n, count) - 1]), "end");
