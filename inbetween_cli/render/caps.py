@@ -158,13 +158,13 @@ def outline(
                 x, y = float(pts[0, 0]), float(pts[0, 1])
                 strokes.append(((x - half, y), [((x + half, y),)], False))
             continue
+        lead: Array | None = None
+        tail: Array | None = None
         if not shut and style.cap == "square":
             t0, t1 = _tangent(segs[0], False), _tangent(segs[-1], True)
             assert t0 is not None and t1 is not None
             lead = np.array([segs[0][0] - half * t0, segs[0][0]])
             tail = np.array([segs[-1][-1], segs[-1][-1] + half * t1])
-        else:
-            lead = tail = None
         if style.join == "miter":
             piece = [*([lead] if lead is not None else []), *segs, *([tail] if tail is not None else [])]
             strokes.append(_subpath(piece, shut))

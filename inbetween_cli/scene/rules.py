@@ -367,11 +367,13 @@ def refine_curve(name: str, curve: Curve) -> tuple[Curve, tuple[Any, ...]]:
     """
     if curve.correspond != "refine":
         return curve, ()
+    import numpy as np
+
     from ..geom.correspond import correspond
 
     knots = curve.knots if curve.basis == "bspline" and not curve.closed else None
     result = correspond(
-        [k.cvs for k in curve.keys],
+        [np.asarray(k.cvs, dtype=np.float64) for k in curve.keys],
         basis=curve.basis,
         degree=curve.spline_degree,
         closed=curve.closed,
