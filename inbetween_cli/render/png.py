@@ -120,7 +120,7 @@ def raster(frame: Frame) -> tuple[bytes, str]:
             _draw_clipped(canvas, path, pen, brush, frame.width, frame.height)
         elif pen is not None and (style.cap != "butt" or style.join != "miter"):
             if brush is not None:
-                canvas.path(_path(path), pen, brush)  # the fill, as with a plain stroke
+                canvas.path(_path(path), brush)  # the fill alone: the stroke is drawn below
             assert stroke is not None
             strokes, extras = caps.outline(path.points, path.kind, path.closed, path.moves, style)
             canvas.path(_agg_path(strokes), pen)

@@ -155,3 +155,12 @@ def test_png_opacity_multiplies_alpha() -> None:
     half = pixels(_line(opacity=0.5))
     assert abs(int(half[30, 50, 0]) - 128) <= 1
     assert (pixels(_line(opacity=0.0)) == 255).all()
+
+
+def test_png_round_join_of_a_filled_curve_has_no_miter() -> None:
+    pts = np.array([[20.0, 10.0], [80.0, 10.0], [80.0, 50.0], [20.0, 50.0]])
+    style = PathStyle((0, 0, 0, 255), 10.0, (200, 200, 200, 255), "butt", "round", 1.0)
+    frame = Frame(0, 100, 60, (255, 255, 255, 255), (FramePath("a", "line", pts, True, style),))
+    p = pixels(frame)
+    assert (p[5, 15] == 255).all() and (p[7, 17] == 0).all()  # no miter corner under the round join
+    assert (p[30, 50] == 200).all()  # the fill
