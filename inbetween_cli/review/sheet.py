@@ -14,7 +14,7 @@ from __future__ import annotations
 import dataclasses
 import io
 import math
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
@@ -229,13 +229,15 @@ def cells(
     times: Array,
     onion: int = 0,
     markers: dict[int, tuple[Marker, ...]] | None = None,
+    annotate: Callable[[Frame, int], Frame] | None = None,
 ) -> Iterator[Cell]:
     """The cells of a sheet of frames ``numbers`` (showing the drawings at ``times``).
 
     A cell is a key when its drawing time equals a key time of some curve
     (:func:`key_times`); with ``onion`` the ``onion`` drawings before and after are
     ghosted (:func:`~.onion.onion_frames`); ``markers`` (the constraint overlay, per
-    frame number) are drawn on top.
+    frame number) are drawn on top, and then ``annotate(frame, i)`` (``i`` indexes
+    ``numbers``) may add a review overlay of its own over the onion skin.
     """
     builder = FrameBuilder(scene, rig)
     keys = np.isin(np.asarray(times, dtype=np.float64), key_times(scene))
@@ -245,4 +247,6 @@ def cells(
         for i, frame in enumerate(frames, start=start):
             if markers:
                 frame = dataclasses.replace(frame, markers=markers.get(frame.number, ()))
+            if annotate is not None:
+                frame = annotate(frame, i)
             yield Cell(frame, f"frame {frame.number}", bool(keys[i]))

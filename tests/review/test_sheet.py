@@ -250,3 +250,22 @@ def test_scale_frame_scales_everything_drawn() -> None:
     assert (small.markers[0].x, small.markers[0].y) == (25.0, 30.0)
     assert isinstance(small, _FrameWithGlyphs)
     assert small.glyphs == (_Glyph(4.0, 3.0, 5.0, 1.0),)
+
+
+def test_cells_take_an_annotation_over_the_onion_skin(tiny: Path) -> None:
+    from inbetween_cli.scene.load import read_scene
+    from inbetween_cli.timeline import compile_scene, drawing_times, frame_numbers
+
+    scene = read_scene(tiny).scene
+    numbers = frame_numbers(scene.timing)
+    times = drawing_times(scene.timing, numbers)
+    seen: list[tuple[int, int]] = []
+
+    def annotate(frame: Frame, i: int) -> Frame:
+        seen.append((frame.number, i))
+        assert frame.paths[0].id.startswith("onion-")  # the ghosts are already there
+        return frame
+
+    out = list(sheet.cells(scene, compile_scene(scene), numbers, times, onion=1, annotate=annotate))
+    assert len(out) == 9 and seen == [(n, n) for n in range(9)]
+    assert [c.key for c in out] == [n in KEYS for n in range(9)]
