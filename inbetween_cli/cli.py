@@ -198,7 +198,11 @@ _strict_option = click.option("--strict", is_flag=True, help="Exit 1 when any co
 @click.option(
     "--format", "fmt", default="svg,png", show_default=True, metavar="LIST", help="svg, png or svg,png."
 )
-@click.option("--overlay", is_flag=True, help="Draw constraint points: green within tolerance, red not.")
+@click.option(
+    "--overlay",
+    is_flag=True,
+    help="Also write review frames showing each constraint into DIR/overlay/ (the frames stay clean).",
+)
 @_samples_option
 @_strict_option
 @_limit_option
@@ -243,7 +247,7 @@ def render(
     formats = _formats_option(fmt)
     limits = _limits(limit)
     shard_k_n = _shard_option(shard)
-    from .pipeline import check, overlay_markers, plan
+    from .pipeline import check, overlay_plan, plan
     from .pipeline import render as run
     from .scene.load import read_scene
     from .timeline import compile_scene
@@ -263,9 +267,8 @@ def render(
             )
         rig = compile_scene(loaded.scene)
         checked = check(loaded.scene, scene, job, samples, rig)
-        markers = overlay_markers(checked.results, job) if overlay else None
         options: dict[str, Any] = {
-            "markers": markers,
+            "overlay": overlay_plan(loaded.scene, checked, job, rig) if overlay else None,
             "rig": rig,
             "report": checked.report,
             "force": force,

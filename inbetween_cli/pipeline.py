@@ -6,7 +6,6 @@ No printing here: progress goes to a callback, problems raise
 
 from __future__ import annotations
 
-import dataclasses
 import multiprocessing
 import os
 import re
@@ -26,15 +25,18 @@ from .constraints.check import Checker, ConstraintResult
 from .constraints.parts import expand
 from .errors import RenderError
 from .limits import DEFAULT, LimitExceeded, Limits, exceeded
-from .outfolder.atomic import sync_folder, write_atomic
+from .outfolder.atomic import ensure_dir, sync_folder, write_atomic
 from .outfolder.manifest import OutputFolder, sha256
 from .render.build import FrameBuilder
 from .render.frame import Frame, Marker
+from .render.overlay import Overlay, plan_overlay
 from .report import Report, build_report, to_json, to_markdown
 from .scene.model import Scene
 from .timeline import Rig, compile_scene, drawing_times, frame_numbers
 
 FORMATS = ("svg", "png")
+#: Subfolder of the review frames with the constraint overlay (``--overlay``).
+OVERLAY_DIR = "overlay"
 #: Frames interpolated per matrix product.
 BLOCK = 64
 
@@ -208,6 +210,19 @@ def check(
     return Checked(results, report)
 
 
+def overlay_name(number: int, fmt: str) -> str:
+    """``overlay/frame_0007.svg``: the review frame of ``frame_0007.svg`` (``/`` on every system)."""
+    return f"{OVERLAY_DIR}/{frame_name(number, fmt)}"
+
+
+def overlay_plan(scene: Scene, checked: Checked, job: RenderPlan, rig: Rig | None = None) -> Overlay:
+    """The review overlay of ``job`` (see :mod:`~inbetween_cli.render.overlay`) from its checked results."""
+    rig = rig or compile_scene(scene)
+    parts = [p for spec in expand(scene) for p in spec.parts] if checked.results else []
+    canvas = (scene.canvas.width, scene.canvas.height)
+    return plan_overlay(parts, checked.results, rig, job.frames, job.times, canvas)
+
+
 def overlay_markers(results: list[ConstraintResult], job: RenderPlan) -> dict[int, tuple[Marker, ...]]:
     """Constraint points of every frame: green when within tolerance, red when not."""
     out: dict[int, list[Marker]] = {int(f): [] for f in job.frames}
@@ -242,10 +257,16 @@ WORKER_BLOCK = 8
 #: Seconds between manifest saves while rendering (and once at the end).
 FLUSH_EVERY = 2.0
 
-_WORKER: tuple[FrameBuilder, RenderPlan, dict[int, tuple[Marker, ...]] | None, str] | None = None
+#: What every block of a render needs: the frame builder, the job, its overlay (or
+#: ``None``) and the output folder.
+State = tuple[FrameBuilder, RenderPlan, Overlay | None, str]
+#: A block of frames: indices into the job, and names among theirs not to write (up to date).
+Block = tuple[NDArray[np.int64], frozenset[str]]
+
+_WORKER: State | None = None
 
 
-def _init_worker(state: tuple[FrameBuilder, RenderPlan, dict[int, tuple[Marker, ...]] | None, str]) -> None:
+def _init_worker(state: State) -> None:
     """Worker set-up: the frame builder and job; Ctrl-C is the parent's to handle."""
     global _WORKER
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -294,21 +315,37 @@ def release_memory() -> None:
 def _render_block(
     builder: FrameBuilder,
     job: RenderPlan,
-    markers: dict[int, tuple[Marker, ...]] | None,
+    overlay: Overlay | None,
     out_dir: str,
-    block: NDArray[np.int64],
+    task: Block,
 ) -> list[tuple[str, str]]:
-    """Build, encode and write the frames at ``block`` (indices into the job); ``(name, sha256)``."""
+    """Build, encode and write the frames of ``task`` (indices into the job); ``(name, sha256)``.
+
+    With ``overlay``, each frame's review frame is written too, into ``overlay/``;
+    names in the task's set (up to date, ``resume``) are not written.
+    """
+    block, skip = task
     done: list[tuple[str, str]] = []
+
+    def put(name: str, frame: Frame, fmt: str) -> None:
+        data = encode(frame, fmt)
+        write_atomic(os.path.join(out_dir, *name.split("/")), data, sync=False)
+        done.append((name, sha256(data)))
+
     try:
-        for i, frame in enumerate(builder.frames(job.frames[block], job.times[block])):
-            if markers:
-                frame = dataclasses.replace(frame, markers=markers.get(frame.number, ()))
+        frames = builder.frames(job.frames[block], job.times[block])
+        for i, (index, frame) in enumerate(zip(block.tolist(), frames, strict=True)):
             for fmt in job.formats:
                 name = frame_name(frame.number, fmt)
-                data = encode(frame, fmt)
-                write_atomic(os.path.join(out_dir, name), data, sync=False)
-                done.append((name, sha256(data)))
+                if name not in skip:
+                    put(name, frame, fmt)
+            if overlay is not None:
+                names = [overlay_name(frame.number, fmt) for fmt in job.formats]
+                if any(n not in skip for n in names):
+                    review = overlay.annotate(frame, index, float(job.times[index]), builder.rig)
+                    for name, fmt in zip(names, job.formats, strict=True):
+                        if name not in skip:
+                            put(name, review, fmt)
             if i % TRIM_EVERY == TRIM_EVERY - 1:
                 release_memory()
     except RenderError as err:  # disk full, no permission: the files done so far are recorded
@@ -316,14 +353,16 @@ def _render_block(
         raise
     finally:
         sync_folder(out_dir)  # the renames of the block's files, flushed once
+        if overlay is not None:
+            sync_folder(os.path.join(out_dir, OVERLAY_DIR))
     release_memory()
     return done
 
 
-def _worker_block(block: NDArray[np.int64]) -> list[tuple[str, str]]:
+def _worker_block(task: Block) -> list[tuple[str, str]]:
     assert _WORKER is not None
-    builder, job, markers, out_dir = _WORKER
-    return _render_block(builder, job, markers, out_dir, block)
+    builder, job, overlay, out_dir = _WORKER
+    return _render_block(builder, job, overlay, out_dir, task)
 
 
 def start_method() -> str:
@@ -342,11 +381,7 @@ def start_method() -> str:
     return "forkserver" if "forkserver" in methods else "spawn"
 
 
-def _blocks_in_order(
-    state: tuple[FrameBuilder, RenderPlan, dict[int, tuple[Marker, ...]] | None, str],
-    blocks: list[NDArray[np.int64]],
-    jobs: int,
-) -> Iterator[list[tuple[str, str]]]:
+def _blocks_in_order(state: State, blocks: list[Block], jobs: int) -> Iterator[list[tuple[str, str]]]:
     """Results of every block, in frame order: inline for one job, else worker processes.
 
     At most ``2 × jobs`` blocks are in flight, so memory does not grow with the job.
@@ -376,7 +411,7 @@ def render(
     out_dir: str,
     job: RenderPlan,
     progress: Callable[[int], None] | None = None,
-    markers: dict[int, tuple[Marker, ...]] | None = None,
+    overlay: Overlay | None = None,
     rig: Rig | None = None,
     report: Report | None = None,
     force: bool = False,
@@ -385,9 +420,13 @@ def render(
 ) -> RenderResult:
     """Render ``job`` (and ``report``) into ``out_dir`` under its manifest and lock.
 
-    With ``jobs > 1`` frames are built, drawn, encoded and written by that many worker
-    processes, a few frames at a time; results are recorded in frame order and the
-    files are the same bytes as with one process.
+    With ``overlay`` (:func:`overlay_plan`), every frame's review frame is written as
+    well, ``overlay/frame_NNNN.*`` in the same formats; the frames themselves are the
+    same bytes as without it. With ``jobs > 1`` frames are built, drawn, encoded and
+    written by that many worker processes, a few frames at a time; results are
+    recorded in frame order and the files are the same bytes as with one process.
+    ``resume`` writes only the files that are missing, changed or made from other
+    inputs.
 
     Raises
     ------
@@ -397,21 +436,31 @@ def render(
     """
     builder = FrameBuilder(scene, rig or compile_scene(scene))
     key = scene_hash(scene)
-    overlay = "overlay" if markers else "plain"
 
     def inputs(name: str) -> str:
-        return sha256(f"{key}\n{name}\n{overlay}".encode())
+        made = "overlay" if name.startswith(OVERLAY_DIR + "/") else "plain"
+        return sha256(f"{key}\n{name}\n{made}".encode())
+
+    def names_of(number: int) -> list[str]:
+        names = [frame_name(number, fmt) for fmt in job.formats]
+        if overlay is not None:
+            names += [overlay_name(number, fmt) for fmt in job.formats]
+        return names
 
     written: list[str] = []
     skipped: list[str] = []
     with OutputFolder(out_dir, key, force) as out:
         todo: list[int] = []
+        kept: dict[int, frozenset[str]] = {}  # up to date among the names of a frame in todo
+        wanted: list[str] = []
         for i, number in enumerate(job.frames):
-            names = [frame_name(int(number), fmt) for fmt in job.formats]
-            if resume and all(out.up_to_date(n, inputs(n)) for n in names):
-                skipped += names
-            else:
+            names = names_of(int(number))
+            fresh = [n for n in names if resume and out.up_to_date(n, inputs(n))]
+            skipped += fresh
+            if len(fresh) < len(names):
                 todo.append(i)
+                kept[i] = frozenset(fresh)
+                wanted += [n for n in names if n not in kept[i]]
         report_files = []
         if report is not None:
             json_name, md_name = report_names(job.shard)
@@ -419,18 +468,22 @@ def render(
                 (json_name, to_json(report).encode("utf-8")),
                 (md_name, to_markdown(report).encode("utf-8")),
             ]
-        names = [frame_name(int(job.frames[i]), fmt) for i in todo for fmt in job.formats]
-        out.claim(names + [n for n, _ in report_files])
-        out.pending([(n, inputs(n)) for n in names])  # claimed before any is written
+        out.claim(wanted + [n for n, _ in report_files])
+        if overlay is not None and wanted:
+            ensure_dir(os.path.join(out_dir, OVERLAY_DIR))
+        out.pending([(n, inputs(n)) for n in wanted])  # claimed before any is written
         if progress and skipped:
             progress(len(job.frames) - len(todo))
         index = np.array(todo, dtype=np.int64)
         size = BLOCK if jobs <= 1 else WORKER_BLOCK
-        blocks = [index[s : s + size] for s in range(0, index.shape[0], size)]
+        blocks: list[Block] = []
+        for s in range(0, index.shape[0], size):
+            part = index[s : s + size]
+            blocks.append((part, frozenset().union(*(kept[int(i)] for i in part))))
         saved = time.monotonic()
         try:
-            for block, done in zip(
-                blocks, _blocks_in_order((builder, job, markers, out_dir), blocks, jobs), strict=False
+            for (block, _), done in zip(
+                blocks, _blocks_in_order((builder, job, overlay, out_dir), blocks, jobs), strict=False
             ):
                 for name, digest in done:
                     out.record(name, digest, inputs(name))

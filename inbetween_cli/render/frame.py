@@ -74,8 +74,61 @@ class Marker:
 
 
 @dataclass(frozen=True)
+class FrameMarker:
+    """A glyph drawn over the frame (review overlay), centred on ``(x, y)`` (an arrow starts there).
+
+    Attributes
+    ----------
+    x, y : float
+    shape : {"tick", "cross", "circle", "dot", "diamond", "arrow"}
+        ``arrow`` points along ``angle``.
+    colour : RGBA
+    size : float
+        Width of the glyph's box (an arrow's length), canvas units.
+    width : float
+        Stroke width of its lines.
+    title : str
+        What it marks, for a reader of the SVG (``<title>``); not drawn.
+    angle : float
+        Direction of an ``arrow``, radians from +x (y down, as the canvas).
+    """
+
+    x: float
+    y: float
+    shape: str
+    colour: RGBA
+    size: float = 10.0
+    width: float = 2.0
+    title: str = ""
+    angle: float = 0.0
+
+
+@dataclass(frozen=True)
+class FrameLabel:
+    """Text drawn over the frame (review overlay).
+
+    ``(x, y)`` is the start of its baseline (``anchor="start"``), its middle
+    (``"middle"``) or its end (``"end"``); ``size`` the font size in canvas units;
+    ``halo`` a colour outlining the letters so they read over any drawing, or ``None``.
+    """
+
+    x: float
+    y: float
+    text: str
+    colour: RGBA
+    size: float = 12.0
+    anchor: str = "start"
+    halo: RGBA | None = (255, 255, 255, 255)
+
+
+@dataclass(frozen=True)
 class Frame:
-    """Everything a writer needs to draw one frame."""
+    """Everything a writer needs to draw one frame.
+
+    ``overlay`` (paths drawn over the curves: tints, gap lines, a legend's box),
+    ``glyphs`` and ``labels`` are the review overlay (:mod:`.overlay`), drawn in that
+    order after ``paths`` and ``markers``; ordinary frames have none.
+    """
 
     number: int
     width: int
@@ -83,3 +136,6 @@ class Frame:
     background: RGBA | None
     paths: tuple[FramePath, ...]
     markers: tuple[Marker, ...] = ()
+    overlay: tuple[FramePath, ...] = ()
+    glyphs: tuple[FrameMarker, ...] = ()
+    labels: tuple[FrameLabel, ...] = ()

@@ -105,9 +105,10 @@ def raster(frame: Frame) -> tuple[bytes, str]:
     canvas = aggdraw.Draw(mode, (frame.width, frame.height), tuple(background[: len(mode)]))
     canvas.setantialias(True)
     safe = clip.safe_box(frame.width, frame.height)
+    drawn = frame.paths + _overlay_paths(frame)  # the overlay's: none in an ordinary frame
     # one test for the whole frame (an ordinary one), then per path only if it fails
-    inside = not frame.paths or clip.within(np.concatenate([p.points for p in frame.paths]), safe)
-    for path in frame.paths:
+    inside = not drawn or clip.within(np.concatenate([p.points for p in drawn]), safe)
+    for path in drawn:
         style = path.style
         fill, stroke = _alpha(style.fill, style.opacity), _alpha(style.stroke, style.opacity)
         brush = aggdraw.Brush(fill[:3], fill[3]) if fill else None
@@ -134,7 +135,50 @@ def raster(frame: Frame) -> tuple[bytes, str]:
         color = (0, 160, 0) if marker.ok else (224, 0, 0)
         pen = aggdraw.Pen(color, 2.0)
         canvas.ellipse((marker.x - 4, marker.y - 4, marker.x + 4, marker.y + 4), pen)
+    if frame.labels:
+        return _draw_labels(frame, canvas.tobytes(), mode), mode
     return canvas.tobytes(), mode
+
+
+def _overlay_paths(frame: Frame) -> tuple[FramePath, ...]:
+    """The review overlay's paths and its glyphs' (:mod:`.glyphs`), in drawing order."""
+    if not frame.overlay and not frame.glyphs:
+        return ()
+    from .glyphs import marker_paths
+
+    return frame.overlay + tuple(p for m in frame.glyphs for p in marker_paths(m))
+
+
+#: Characters Pillow's built-in font lacks, and what stands for them in PNG labels.
+_PLAIN = str.maketrans({"₀": "0", "′": "'", "–": "-", "−": "-", "²": "2", "σ": "s", "×": "x"})
+
+
+def _draw_labels(frame: Frame, pixels: bytes, mode: str) -> bytes:
+    """``pixels`` with the frame's labels drawn by Pillow, in its built-in scalable font.
+
+    AGG needs a font file for text; Pillow (10.1 and later) has a font of its own,
+    which lacks a few characters (``A₀`` is written ``A0``, see :data:`_PLAIN`).
+    Overlay frames are review output, so the extra copies of the frame do not matter.
+    """
+    from PIL import Image, ImageDraw, ImageFont
+
+    image = Image.frombytes(mode, (frame.width, frame.height), pixels)
+    draw = ImageDraw.Draw(image, "RGBA")
+    anchors = {"start": "ls", "middle": "ms", "end": "rs"}
+    for label in frame.labels:
+        font = ImageFont.load_default(size=label.size)
+        halo = {}
+        if label.halo is not None:
+            halo = {"stroke_width": max(1, round(label.size / 8)), "stroke_fill": label.halo}
+        draw.text(
+            (label.x, label.y),
+            label.text.translate(_PLAIN),
+            fill=label.colour,
+            font=font,
+            anchor=anchors[label.anchor],
+            **halo,
+        )
+    return image.tobytes()
 
 
 def draw(frame: Frame):  # type: ignore[no-untyped-def]

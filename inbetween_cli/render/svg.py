@@ -129,8 +129,58 @@ def to_svg_reference(frame: Frame) -> str:
         if marker.label:
             dot.set_desc(title=marker.label)
         drawing.add(dot)
+    if frame.overlay or frame.glyphs or frame.labels:
+        drawing.add(_overlay_group(drawing, frame))
     del svgwrite
     return drawing.tostring() + "\n"
+
+
+def _overlay_group(drawing, frame: Frame):  # type: ignore[no-untyped-def]
+    """``<g class="overlay">``: the overlay's paths, glyphs and labels (see :class:`~.frame.Frame`).
+
+    Overlay paths carry their name as ``class`` (names repeat, ids may not); each
+    glyph is a ``<g class="glyph SHAPE">`` with a ``<title>``; labels are ``<text>`` in a
+    generic ``sans-serif`` font, outlined by their halo (``paint-order="stroke"``).
+    """
+    from .glyphs import marker_paths
+
+    group = drawing.g(class_="overlay")
+    for path in frame.overlay:
+        attrs = _attributes(path)
+        element = drawing.path(d=attrs.pop("d"), class_=attrs.pop("id"))
+        for name, value in attrs.items():
+            element[name] = value
+        group.add(element)
+    for marker in frame.glyphs:
+        glyph = drawing.g(class_=f"glyph {marker.shape}")
+        if marker.title:
+            glyph.set_desc(title=marker.title)
+        for path in marker_paths(marker):
+            attrs = _attributes(path)
+            attrs.pop("id")
+            element = drawing.path(d=attrs.pop("d"))
+            for name, value in attrs.items():
+                element[name] = value
+            glyph.add(element)
+        group.add(glyph)
+    for label in frame.labels:
+        x, y, size = fmt_numbers(np.array([label.x, label.y, label.size]))
+        text = drawing.text(label.text, insert=(x, y))
+        text["font-family"] = "sans-serif"
+        text["font-size"] = size
+        fill, opacity = _paint(label.colour)
+        text["fill"] = fill
+        if opacity is not None:
+            text["fill-opacity"] = opacity
+        if label.anchor != "start":
+            text["text-anchor"] = label.anchor
+        if label.halo is not None:
+            text["stroke"] = _paint(label.halo)[0]
+            text["stroke-width"] = fmt_numbers(np.array([max(2.0, label.size / 5)]))[0]
+            text["stroke-linejoin"] = "round"
+            text["paint-order"] = "stroke"
+        group.add(text)
+    return group
 
 
 def _drawing(width: int, height: int, background: RGBA | None):  # type: ignore[no-untyped-def]
@@ -237,7 +287,7 @@ def to_svg(frame: Frame) -> str:
     written by one ``%`` into a template cached per frame layout (:func:`_number_fields`).
     Frames with overlay markers go through :func:`to_svg_reference`.
     """
-    if frame.markers:
+    if frame.markers or frame.overlay or frame.glyphs or frame.labels:
         return to_svg_reference(frame)
     parts = [_head(frame.width, frame.height, frame.background)]
     if frame.paths:

@@ -189,8 +189,16 @@ def circles(svg: str) -> list[str]:
     return [m["class"] for m in markers(svg)]
 
 
+def glyphs(svg: str) -> list[str]:
+    """Ticks and crosses of the overlay's parts (titled; the legend's have no title), in order."""
+    return re.findall(r'<g class="glyph (tick|cross)"><title>', svg)
+
+
 def test_overlay_marks_constraint_points(tmp_path: Path) -> None:
-    """The attach holds (green); a copy on a curve with other tension fails between keys (red)."""
+    """The attach holds (tick); a copy on a curve with other tension fails between keys (cross).
+
+    The glyphs are in the review frames (overlay/); the frames themselves stay clean.
+    """
     data = mickey([ATTACH], nose_params={24: {"tension": 0.2}})
     data["curves"]["nose2"] = {"keys": [dict(k, tension=0.0) for k in data["curves"]["nose"]["keys"]]}
     data["constraints"] = [
@@ -200,23 +208,35 @@ def test_overlay_marks_constraint_points(tmp_path: Path) -> None:
     out = tmp_path / "out"
     res = run("render", str(write(tmp_path, data)), "-o", str(out), "--format", "svg", "--overlay")
     assert res.exit_code == 1
-    at_key = (out / "frame_0000.svg").read_text()
-    between = (out / "frame_0012.svg").read_text()
-    assert circles(at_key) == ["constraint ok"] * 4  # 2 constraints × (point, tangent), all hold at t=0
-    assert sorted(circles(between)) == ["constraint fail"] * 2 + ["constraint ok"] * 2
-    assert 'stroke="#00a000"' in between and 'stroke="#e00000"' in between
+    at_key = (out / "overlay" / "frame_0000.svg").read_text()
+    between = (out / "overlay" / "frame_0012.svg").read_text()
+    assert glyphs(at_key) == ["tick"]  # 2 constraints × (point, tangent) at one point, all hold at t=0
+    # bad's point strays less than a glyph's size from good's: one cross, one label for both
+    assert glyphs(between) == ["cross"]
+    label = re.findall(r"<text [^>]*>([^<]*good[^<]*)</text>", between)
+    assert len(label) == 1 and "; bad: " in label[0] and " px" in label[0], label
     plain = tmp_path / "plain"
     run("render", str(write(tmp_path, data)), "-o", str(plain), "--format", "svg")
-    assert circles((plain / "frame_0012.svg").read_text()) == []
+    assert circles((out / "frame_0012.svg").read_text()) == []
+    assert (out / "frame_0012.svg").read_bytes() == (plain / "frame_0012.svg").read_bytes()
 
 
 def test_overlay_marker_sits_on_the_constrained_point(rendered: tuple[Path, Path, Any]) -> None:
-    """One marker per part with an ``a`` side (attach: 2; area and inside have none), at a's point."""
-    _, out, _ = rendered
+    """One glyph for the attach's point and tangent, at a's point (area and inside mark their curve)."""
+    from inbetween_cli.pipeline import check, overlay_plan, plan
+    from inbetween_cli.render.build import FrameBuilder
+    from inbetween_cli.scene.load import read_scene
+    from inbetween_cli.timeline import compile_scene
+
+    scene_path, out, _ = rendered
+    scene = read_scene(str(scene_path)).scene
+    job, rig = plan(scene, 0, 24), compile_scene(scene)
+    overlay = overlay_plan(scene, check(scene, str(scene_path), job, rig=rig), job, rig)
+    frames = list(FrameBuilder(scene, rig).frames(job.frames, job.times))
     for frame, degrees in ((0, ROTATIONS[0]), (24, ROTATIONS[24])):
-        found = markers((out / f"frame_{frame:04d}.svg").read_text())
-        assert [m["class"] for m in found] == ["constraint ok"] * 2
+        review = overlay.annotate(frames[frame], frame, float(job.times[frame]), rig)
+        found = [g for g in review.glyphs if g.shape in ("tick", "cross") and "point:" in g.title]
+        assert [g.shape for g in found] == ["tick"] and "tangent:" in found[0].title
         expected = at(HEAD, rotate(circle_cvs(), degrees), 1.5)  # nose start = head(1.5)
-        for m in found:
-            assert np.allclose([float(m["cx"]), float(m["cy"])], expected, atol=0.01)
-            assert m["stroke"] == "#00a000"
+        assert np.allclose([found[0].x, found[0].y], expected, atol=0.01)
+        assert glyphs((out / "overlay" / f"frame_{frame:04d}.svg").read_text())[0] == "tick"
