@@ -19,9 +19,10 @@ $(RUN_STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e .
 	touch $(RUN_STAMP)
 
-# the test, lint and type-checking tools on top: `pip install -e '.[dev]'`
+# the test, lint and type-checking tools on top, and the video extra so that the MP4 tests run:
+# `pip install -e '.[dev,video]'`
 $(DEV_STAMP): $(RUN_STAMP) pyproject.toml
-	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	$(BIN)/python -m pip install --quiet -e '.[dev,video]'
 	touch $(DEV_STAMP)
 
 demo: $(RUN_STAMP)
@@ -41,8 +42,9 @@ format: $(DEV_STAMP)
 	$(BIN)/ruff format .
 	$(BIN)/ruff check --fix .
 
+# mypy over the files named in pyproject.toml [tool.mypy] (inbetween_cli and tools)
 types: $(DEV_STAMP)
-	$(BIN)/mypy inbetween_cli
+	$(BIN)/mypy
 
 schemas: $(RUN_STAMP)
 	$(BIN)/inbetween schema > schemas/scene.schema.json
