@@ -283,7 +283,9 @@ def _pair(
         between = float(shapes.unsigned_angle(da[None, :], db[None, :])[0])
         shown = "–" if np.isnan(between) else f"{degrees(between):.1f}°"
         text = shown if kind == "derivative" else f"{shown} (want {float(getattr(part, 'degrees', 0.0)):g}°)"
-    out.items.append(_Item(float(pa[0]), float(pa[1]), ok, op.constraint, text, op.label))
+    out.items.append(
+        _Item(float(pa[0]), float(pa[1]), ok, op.constraint, text, f"{op.constraint}: {op.label}")
+    )
     for where, point in ((part.a, pa), (part.b, pb)):
         if where.moving is not None and _finite(point):
             out.glyphs.append(
@@ -304,7 +306,7 @@ def _pair(
                     True,
                     op.constraint,
                     f"u={_u(where, t):.2f}",
-                    op.label,
+                    f"{op.constraint}: {op.label}",
                     False,
                 )
             )
@@ -345,7 +347,7 @@ def _whole(op: OverlayPart, frame: Frame, rig: Rig, cvs: dict[str, Array], r: fl
     else:
         text = f"{part.kind}: {r:.3g} {part.unit}"
     x, y = _top(path)
-    out.items.append(_Item(float(x), float(y), ok, op.constraint, text, op.label))
+    out.items.append(_Item(float(x), float(y), ok, op.constraint, text, f"{op.constraint}: {op.label}"))
 
 
 def annotate(overlay: Overlay, frame: Frame, index: int, time: float, rig: Rig) -> Frame:
