@@ -138,9 +138,9 @@ class CurveBasis:
         d, segs = self.degree, self.segments
         if self.kind != "bspline":
             seg = np.repeat(np.arange(segs), d + 1)
-            j = np.tile(np.arange(d + 1), segs)
+            cv = np.tile(np.arange(d + 1), segs)
             out = np.zeros((segs * (d + 1), self.count))
-            out[np.arange(seg.shape[0]), (d * seg + j) % self.count] = 1.0
+            out[np.arange(seg.shape[0]), (d * seg + cv) % self.count] = 1.0
             return out
         seg = np.arange(segs)
         zero = np.zeros(segs)

@@ -85,8 +85,8 @@ def rotation(radians: float, dim: int = 2) -> Array:
     return out
 
 
-def inside_polygon(points: Array, polygon: Array) -> Array:
-    """Even–odd test of ``points`` (p, 2) against a closed ``polygon`` (e, 2); shape (p,)."""
+def inside_polygon(points: Array, polygon: Array) -> NDArray[np.bool_]:
+    """Even–odd test of ``points`` (p, 2) against a closed ``polygon`` (e, 2); shape (p,), bool."""
     a = polygon
     b = np.roll(polygon, -1, axis=0)
     px, py = points[:, 0:1], points[:, 1:2]

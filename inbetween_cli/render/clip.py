@@ -111,7 +111,7 @@ def tame(outline: list[Edge], safe: Box, view: Box) -> list[Edge]:
         if len(edge) == 2:
             out.append(edge)
             continue
-        stack: list[tuple[Cubic, int]] = [(edge, 0)]  # type: ignore[list-item]
+        stack: list[tuple[Cubic, int]] = [(edge, 0)]
         while stack:
             piece, depth = stack.pop()
             box = _bbox(piece)

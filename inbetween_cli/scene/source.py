@@ -52,9 +52,9 @@ class _PyParser(_PyReader, _PyScanner, _PyParserBase):
 def _c_parser() -> Callable[[str], Any] | None:
     if not WITH_LIBYAML:
         return None
-    from yaml.cyaml import CParser
+    from yaml.cyaml import CParser  # type: ignore[attr-defined]  # there at runtime; the stubs don't re-export it
 
-    return CParser  # type: ignore[no-any-return]
+    return CParser
 
 
 # --- the YAML 1.2 core schema --------------------------------------------------------------
@@ -354,7 +354,8 @@ def _parse_yaml(text: str, max_nodes: int, max_depth: int = 64, parser: str = "a
     if _HOLE not in text:
         spans = [m.span() for m in _NUMBER_LISTS.finditer(text)]
     if spans:
-        pieces, last = [], 0
+        pieces: list[str] = []
+        last = 0
         starts, shifts, shift = [], [], 0
         for start, end in spans:
             pieces += (text[last:start], _HOLE)
