@@ -1,0 +1,259 @@
+"""Exact bounds: a part's largest residual over continuous time, not only at samples (§7.2).
+
+With a linear trajectory method every CV is a polynomial in ``t`` between consecutive
+key times (:mod:`~inbetween_cli.geom.polytime`), so on every *piece* of the scene's time
+range (cut at every key time of the part's curves, every key time of a moving
+parameter, and every time a moving parameter crosses a joint of its curve) each side
+of a part is a polynomial too:
+
+- at a fixed parameter, ``a(t) = R · X(t)``: the degree of the CVs ``X``;
+- at a moving parameter (linear in ``t`` on the piece, in one segment), ``a(t) =
+  R(u(t)) · X(t)``: that degree plus the basis degree minus the derivative order.
+
+Each side is computed at Chebyshev points of the piece from the weight polynomials
+(``X(t) = W(t) @ keys``) and interpolated (:func:`~inbetween_cli.geom.polytime.fit`,
+which checks the fit on more times); products are interpolated the same way at
+``2 d + 1`` points, which is exact for a product of degree ``2 d``. The residuals then
+come from polynomials whose extrema are exact (:mod:`~inbetween_cli.geom.polymax`):
+
+point
+    ``|a − (M b + τ)| = √q``, ``q`` the squared gap: ``max √q = √max q``.
+distance
+    ``| |a − b| − δ |`` with ``|a − b| = √p``: on a piece ``√p`` takes every value of
+    ``[√min p, √max p]``, so the maximum is at one of those two ends.
+area
+    ``A(t)`` is quadratic in the CVs (Green's theorem, exact Gauss–Legendre, see
+    :func:`~inbetween_cli.geom.shapes.signed_area`): of degree ``2 d``, interpolated
+    from the exact area at ``2 d + 1`` times. ``| |A| − A₀ | / max(A₀, floor)`` is
+    largest at an end of the range of ``|A|`` on the piece.
+derivative
+    ``g/D`` with ``g = |a^(k) − σ M b^(k)|²`` and ``D = max(|a^(k)|², |σ M b^(k)|²,
+    floor²)``: the piece is cut where two of the three cross (real roots of their
+    differences), and on each part ``D`` is one polynomial: the maximum of the ratio
+    is at an end or a root of ``g' D − g D'``.
+
+Before the first key and after the last, CVs hold: the pieces there are constants.
+Angles, inclusion and any part with a curve on a nonlinear method (``clamped``) have
+no exact bound here: :func:`part_bound` returns ``None`` and the caller reports the
+sampled maximum with ``exact: false``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.polynomial import Chebyshev
+from numpy.typing import NDArray
+
+from ..geom import polymax, polytime, shapes
+from ..geom.polytime import PolyFitError, TimePoly
+from ..timeline import Rig
+from .detect import detect
+from .evaluate import Evaluator
+from .kinds import AreaPart, DerivativePart, DistancePart, Part, PointPart
+from .kinds.base import mapped
+from .where import Where
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Bound:
+    """The largest residual of a part over ``[t₀, t₁]`` and a time ``t`` where it is reached.
+
+    ``value`` is in the part's unit; ``exact`` says it comes from exact extrema of
+    polynomials (else it is a sampled maximum).
+    """
+
+    value: float
+    t: float
+    exact: bool
+
+
+#: Each piece is also measured this fraction of its width inside its ends: at a joint
+#: crossed by a moving parameter a derivative may jump, and its limit from inside the
+#: piece (not reached at the joint itself) is the supremum there.
+INSIDE = 1e-12
+
+
+def part_bound(ev: Evaluator, part: Part[Any], params: Any, span: tuple[float, float]) -> Bound | None:
+    """The exact bound of ``part`` over the times ``span = (t₀, t₁)``, or ``None`` when there is none.
+
+    The polynomials locate the times where the residual can be largest (per piece:
+    its ends and the exact extrema, see the module); the value is the part's own
+    :meth:`~.kinds.base.Part.residual` there, in its unit, so the bound is a value the
+    residual reaches and at least every sampled one.
+
+    Parameters
+    ----------
+    ev : Evaluator
+        Gives the rig (curves, tracks, keys).
+    part : Part
+    params : object
+        ``part.params(ev)``.
+    span : (float, float)
+        The scene's time range, ``t₀ <= t₁``.
+
+    Returns
+    -------
+    Bound or None
+        ``None`` for kinds without polynomial residuals (angle, inside, outside), for
+        a curve on a nonlinear method, or when a fit fails its check.
+    """
+    times = candidates(ev.rig, part, params, span)
+    if times is None:
+        return None
+    values = residual_at(ev.rig, part, params, times)
+    i = int(np.argmax(values))  # earliest among equals (times are sorted), or the first NaN
+    return Bound(float(values[i]), float(times[i]), True)
+
+
+def candidates(rig: Rig, part: Part[Any], params: Any, span: tuple[float, float]) -> Array | None:
+    """Sorted times of ``span`` where the residual of ``part`` is largest on some piece, or ``None``.
+
+    For every piece: its ends, just inside its ends (:data:`INSIDE`), and the exact
+    extrema of the part's polynomials. ``None`` when the part has no exact bound.
+    """
+    if any(not rig.curves[c].track.linear for c in part.curves):
+        return None
+    lo, hi = float(span[0]), float(span[1])
+    if hi <= lo:
+        return np.array([lo])
+    sides = tuple(w for w, _ in part.sides)
+    found: list[float] = []
+    try:
+        for a, b in polytime.pieces(breaks(rig, sides, part.curves), lo, hi):
+            found += [a, b, a + INSIDE * (b - a), b - INSIDE * (b - a)]
+            if isinstance(part, PointPart):
+                found += _point(rig, part, a, b)
+            elif isinstance(part, DistancePart):
+                found += _distance(rig, part, a, b)
+            elif isinstance(part, AreaPart):
+                found += _area(rig, part, a, b)
+            elif isinstance(part, DerivativePart):
+                found += _derivative(rig, part, params.sigma, params.floor, a, b)
+            else:
+                return None
+    except PolyFitError:
+        return None
+    return np.unique(np.clip(np.asarray(found, dtype=np.float64), lo, hi))
+
+
+def residual_at(rig: Rig, part: Part[Any], params: Any, times: Array) -> Array:
+    """The part's own residual at ``times`` (shape (m,)); shape (m,)."""
+    ev = Evaluator(rig, np.arange(times.shape[0], dtype=np.int64), times, samples=0)
+    return detect(ev, [part], [params])[0].frame_residuals
+
+
+# --- pieces and sides ---------------------------------------------------------------------
+
+
+def breaks(rig: Rig, sides: tuple[Where, ...], curves: tuple[str, ...]) -> Array:
+    """Times where a side may stop being one polynomial: keys, moving keys, joint crossings."""
+    out = [t for c in curves for t in rig.curves[c].track.times]
+    for w in sides:
+        if w.moving is None:
+            continue
+        out += [p[0] for p in w.moving]
+        for (t0, u0), (t1, u1) in zip(w.moving, w.moving[1:], strict=False):
+            if u1 == u0:
+                continue
+            for j in range(int(np.floor(min(u0, u1))) + 1, int(np.ceil(max(u0, u1)))):
+                out.append(t0 + (j - u0) / (u1 - u0) * (t1 - t0))
+    return np.asarray(out, dtype=np.float64)
+
+
+def cv_poly(rig: Rig, curve: str, lo: float, hi: float) -> tuple[TimePoly, int]:
+    """CVs of ``curve`` on ``[lo, hi]`` (coefficients (d + 1, n, dim)) and their degree ``d``."""
+    c = rig.curves[curve]
+    w = polytime.weight_poly(c.track, lo, hi)
+    assert w is not None  # linear tracks only (checked by candidates)
+    return TimePoly(lo, hi, np.einsum("jk,knd->jnd", w.coef, c.keys)), w.degree
+
+
+def side_values(rig: Rig, where: Where, order: int, x: TimePoly, t: Array) -> Array:
+    """``where``'s point (or derivative of ``order``) at times ``t`` from the CV polynomial ``x``; (m, dim)."""
+    rows = where.rows(rig.curves[where.curve].basis, t, order)
+    return np.einsum("mn,mnd->md", rows, x(t))
+
+
+def side_poly(rig: Rig, where: Where, order: int, lo: float, hi: float) -> TimePoly:
+    """``where``'s point (or derivative) on ``[lo, hi]`` as a polynomial; coefficients (d + 1, dim)."""
+    x, deg = cv_poly(rig, where.curve, lo, hi)
+    if where.moving is not None:
+        deg += max(rig.curves[where.curve].basis.degree - order, 0)
+    return polytime.fit(lambda t: side_values(rig, where, order, x, t), lo, hi, deg)
+
+
+def product(fn: Callable[..., Array], polys: tuple[TimePoly, ...], deg: int) -> Chebyshev:
+    """The scalar polynomial ``fn(*values)`` (of degree ``deg``) on the polys' interval."""
+    lo, hi = polys[0].lo, polys[0].hi
+    return polytime.fit(lambda t: fn(*(p(t) for p in polys)), lo, hi, deg).scalar()
+
+
+def extrema(p: Chebyshev, lo: float, hi: float) -> list[float]:
+    """Where ``p`` is smallest and largest on ``[lo, hi]``."""
+    return [polymax.minimize(p, (lo, hi))[1], polymax.maximize(p, (lo, hi))[1]]
+
+
+# --- the kinds: candidate times on one piece [lo, hi] ------------------------------------
+
+
+def _point(rig: Rig, part: PointPart, lo: float, hi: float) -> list[float]:
+    """``max √q`` is at ``max q``, ``q = |a − (M b + τ)|²``."""
+    offset = np.array(part.offset) if part.offset is not None else 0.0
+
+    def gap2(a: Array, b: Array) -> Array:
+        return np.sum((a - mapped(part.matrix, b) - offset) ** 2, axis=1)
+
+    a, b = side_poly(rig, part.a, 0, lo, hi), side_poly(rig, part.b, 0, lo, hi)
+    return [polymax.maximize(product(gap2, (a, b), 2 * max(a.degree, b.degree)), (lo, hi))[1]]
+
+
+def _distance(rig: Rig, part: DistancePart, lo: float, hi: float) -> list[float]:
+    """``| √p − δ |`` is largest where ``p = |a − b|²`` is smallest or largest."""
+
+    def dist2(a: Array, b: Array) -> Array:
+        return np.sum((a - b) ** 2, axis=1)
+
+    a, b = side_poly(rig, part.a, 0, lo, hi), side_poly(rig, part.b, 0, lo, hi)
+    return extrema(product(dist2, (a, b), 2 * max(a.degree, b.degree)), lo, hi)
+
+
+def _area(rig: Rig, part: AreaPart, lo: float, hi: float) -> list[float]:
+    """``| |A| − A₀ |`` is largest where ``A`` is smallest or largest, or where it is 0."""
+    basis = rig.curves[part.curve].basis
+    x, deg = cv_poly(rig, part.curve, lo, hi)
+    area = polytime.fit(lambda t: shapes.signed_area(basis, x(t)), lo, hi, 2 * deg).scalar()
+    return extrema(area, lo, hi) + [float(r) for r in polymax.real_roots(area, (lo, hi))[:1]]
+
+
+def _derivative(
+    rig: Rig, part: DerivativePart, sigma: float, floor: float, lo: float, hi: float
+) -> list[float]:
+    """``g / max(A, B, floor²)``: its exact maximum on each part where one of the three is largest.
+
+    ``g = |a^(k) − σ M b^(k)|²``, ``A = |a^(k)|²``, ``B = |σ M b^(k)|²``; the parts are
+    cut at the real roots of ``A − B``, ``A − floor²`` and ``B − floor²``.
+    """
+    k = part.order
+
+    def scaled(b: Array) -> Array:
+        return sigma * mapped(part.matrix, b)
+
+    a, b = side_poly(rig, part.a, k, lo, hi), side_poly(rig, part.b, k, lo, hi)
+    g = product(lambda ea, eb: np.sum((ea - scaled(eb)) ** 2, axis=1), (a, b), 2 * max(a.degree, b.degree))
+    na = product(lambda ea: np.sum(ea**2, axis=1), (a,), 2 * a.degree)
+    nb = product(lambda eb: np.sum(scaled(eb) ** 2, axis=1), (b,), 2 * b.degree)
+    fl = Chebyshev([floor * floor], domain=[lo, hi])
+    cuts = np.concatenate([polymax.real_roots(u - v, (lo, hi)) for u, v in ((na, nb), (na, fl), (nb, fl))])
+    out = [float(c) for c in cuts]
+    for c0, c1 in polytime.pieces(cuts, lo, hi):
+        mid = np.array([(c0 + c1) / 2.0])
+        den = max((na, nb, fl), key=lambda d: float(d(mid)[0]))
+        if float(den(mid)[0]) > 0:  # else g = 0 there too (a, b and the floor all zero)
+            out.append(polymax.maximize_ratio(g, den, (c0, c1))[1])
+    return out
