@@ -102,7 +102,7 @@ def part_report(p: PartResult) -> PartReport:
     return PartReport(
         label=p.label,
         kind=p.kind,
-        verdict=p.verdict,  # type: ignore[arg-type]
+        verdict=p.verdict,
         criteria={k: CriterionReport(ok=p.criteria[k].ok, reason=p.criteria[k].reason) for k in CRITERIA},
         max_residual=p.max_residual,
         worst_frame=p.worst_frame,
@@ -142,7 +142,7 @@ def build_report(
             ConstraintReport(
                 name=r.name,
                 kind=r.kind,
-                verdict=r.verdict,  # type: ignore[arg-type]
+                verdict=r.verdict,
                 max_residual=worst.max_residual,
                 worst_frame=worst.worst_frame,
                 worst_t=worst.worst_t,

@@ -14,6 +14,7 @@ from types import SimpleNamespace
 from typing import Any
 
 from pydantic import TypeAdapter, ValidationError
+from pydantic_core import ErrorDetails
 
 from ..errors import Problem, SceneError
 from ..limits import DEFAULT, Limits, exceeded
@@ -58,7 +59,7 @@ def _data_path(data: Any, loc: tuple[Any, ...]) -> Path:
     return tuple(out)
 
 
-def _message(err: dict[str, Any]) -> str:
+def _message(err: ErrorDetails) -> str:
     kind = err["type"]
     value = err.get("input")
     shown = repr(value) if not isinstance(value, (dict, list)) else type(value).__name__

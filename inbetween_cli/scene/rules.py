@@ -13,7 +13,8 @@ from typing import Any
 from ..geom.basis import CurveBasis
 from .model import Curve, CurveRef, Scene, SegmentParam
 
-Path = tuple[str | int, ...]
+# names, indices, and the key times (floats) of a moving parameter
+Path = tuple[str | int | float, ...]
 
 
 def _fmt(t: float) -> str:

@@ -29,7 +29,8 @@ from yaml.parser import Parser as _PyParserBase
 from yaml.reader import Reader as _PyReader
 from yaml.scanner import Scanner as _PyScanner
 
-Path = tuple[str | int, ...]
+# names, indices, and the key times (floats) of a moving parameter
+Path = tuple[str | int | float, ...]
 
 _T = "tag:yaml.org,2002:"
 _STR, _INT, _FLOAT, _BOOL, _NULL = (_T + t for t in ("str", "int", "float", "bool", "null"))
