@@ -578,6 +578,116 @@ def sheet(
         )
 
 
+@main.command()
+@click.argument("scene", type=click.Path(dir_okay=False))
+@click.option(
+    "-o",
+    "--output",
+    "out_file",
+    required=True,
+    type=click.Path(dir_okay=False),
+    help="The mesh to write: .obj, .glb (glTF binary) or .stl, by extension.",
+)
+@click.option(
+    "--u-samples",
+    type=click.IntRange(2, 100_000),
+    default=None,
+    help="N parameters per curve, uniform over [0, segments]  [default: 16 per segment, +1 if open]",
+)
+@click.option(
+    "--t-samples",
+    type=click.IntRange(2, 100_000),
+    default=None,
+    help="M times, uniform from the curve's first to its last key  [default: one per frame]",
+)
+@click.option(
+    "--curves", default=None, metavar="A,B", help="Only these curves  [default: every curve with 2+ keys]"
+)
+@click.option(
+    "--preview", type=click.Path(dir_okay=False), default=None, help="Also draw a shaded PNG of the mesh."
+)
+@click.option(
+    "--view",
+    default="35,25",
+    show_default=True,
+    metavar="AZ,EL",
+    help="The preview's azimuth, elevation (degrees).",
+)
+@click.option("--force", is_flag=True, help="Overwrite existing output files.")
+@click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors.")
+def sweep(
+    scene: str,
+    out_file: str,
+    u_samples: int | None,
+    t_samples: int | None,
+    curves: str | None,
+    preview: str | None,
+    view: str,
+    force: bool,
+    quiet: bool,
+) -> None:
+    """Write the surfaces swept by SCENE's curves: keys are cross-sections, time the sweep.
+
+    Each selected curve's surface S(u, t) is sampled on an M × N grid (t outer, u
+    inner) with normals from the exact partial derivatives. 2D CVs (x, y) at time t
+    become (x, y, t). Exit status 0 when written, 2 for invalid input or output that
+    cannot be written (then nothing is written). Existing files are never
+    overwritten without --force.
+    """
+    import os
+
+    from .outfolder.atomic import write_atomic
+    from .scene.load import read_scene
+    from .surface import build, mesh
+    from .surface import preview as shaded
+
+    suffix = os.path.splitext(out_file)[1].lower()
+    if suffix not in mesh.FORMATS:
+        raise click.BadParameter(
+            f"{out_file!r}: expected a name ending in {', '.join(mesh.FORMATS)}", param_hint="-o"
+        )
+    try:
+        az, el = (float(v) for v in view.split(","))
+    except ValueError:
+        raise click.BadParameter(
+            f"{view!r}: expected AZ,EL in degrees, e.g. 35,25", param_hint="--view"
+        ) from None
+    if not (abs(az) <= 3600 and -90 < el < 90):
+        raise click.BadParameter(
+            f"{view!r}: the elevation lies strictly between -90 and 90", param_hint="--view"
+        )
+    names = None
+    if curves is not None:
+        names = [c.strip() for c in curves.split(",")]
+        if not all(names):
+            raise click.BadParameter(f"{curves!r}: expected curve names A,B,...", param_hint="--curves")
+    targets = [out_file] + ([preview] if preview else [])
+    if preview and os.path.abspath(preview) == os.path.abspath(out_file):
+        raise click.UsageError("--preview and -o name the same file")
+    for target in targets:
+        if os.path.exists(target):
+            if os.path.abspath(target) == os.path.abspath(scene):
+                raise click.UsageError(f"{target} is the input scene")
+            if not force:
+                raise click.UsageError(f"{target} exists; use --force to overwrite it")
+    try:
+        loaded = read_scene(scene)
+        surfaces = build.surfaces(loaded, names, u_samples, t_samples)
+        data = mesh.encode(surfaces, suffix)
+        picture = shaded.picture(surfaces, azimuth=az, elevation=el) if preview else None
+        write_atomic(out_file, data)
+        if preview and picture is not None:
+            write_atomic(preview, picture)
+    except InbetweenError as err:
+        _fail(err)
+    if not quiet:
+        for s in surfaces:
+            m, n = s.t.shape[0], s.u.shape[0]
+            note = f", {s.fallback} normals from faces (degenerate tangents)" if s.fallback else ""
+            click.echo(f"{s.name}: {m} × {n} vertices, {s.faces.shape[0]} triangles{note}", err=True)
+        click.echo(f"wrote {out_file}" + (f" and {preview}" if preview else ""), err=True)
+
+
 def _times_option(value: str | None) -> list[float] | None:
     if value is None:
         return None

@@ -1,0 +1,91 @@
+"""Swept surfaces to mesh files: OBJ (by hand), glTF binary and STL (through trimesh).
+
+Every writer returns bytes, the same bytes for the same surfaces.
+
+- ``.obj``: one ``o`` object per curve, ``v`` vertices and ``vn`` normals at full
+  precision (``repr`` of the float, which reads back exactly), faces ``f a//a b//b c//c``
+  with 1-based indices. Needs no extra package.
+- ``.glb``: one mesh and node per curve, named after it, with ``POSITION``, ``NORMAL``
+  and triangle indices. glTF stores ``float32``: positions are rounded to single
+  precision (about 7 digits).
+- ``.stl``: binary STL, all curves in one triangle list, the header 80 zero bytes;
+  ``float32`` and facet normals only (STL has no vertex normals).
+
+glTF and STL are written by trimesh (the ``mesh`` extra: ``pip install
+'inbetween[mesh]'``).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from ..errors import RenderError
+from .sweep import Surface
+
+FORMATS = (".obj", ".glb", ".stl")
+
+
+def obj_bytes(surfaces: list[Surface]) -> bytes:
+    """Wavefront OBJ text of the surfaces (UTF-8)."""
+    lines = ["# inbetween sweep: S(u, t) on a grid, t outer, u inner"]
+    base = 0
+    for s in surfaces:
+        lines.append(f"o {s.name}")
+        lines += [f"v {x!r} {y!r} {z!r}" for x, y, z in s.vertices.tolist()]
+        lines += [f"vn {x!r} {y!r} {z!r}" for x, y, z in s.vertex_normals.tolist()]
+        for a, b, c in (s.faces + base + 1).tolist():
+            lines.append(f"f {a}//{a} {b}//{b} {c}//{c}")
+        base += s.vertices.shape[0]
+    return ("\n".join(lines) + "\n").encode("utf-8")
+
+
+def _trimesh() -> Any:
+    """Import trimesh, or say which extra provides it."""
+    try:
+        import trimesh
+    except ImportError:
+        raise RenderError(
+            "writing .glb and .stl needs trimesh, the 'mesh' extra: pip install 'inbetween[mesh]' "
+            "(.obj needs nothing)"
+        ) from None
+    return trimesh
+
+
+def _mesh(surface: Surface) -> Any:
+    trimesh = _trimesh()
+    return trimesh.Trimesh(
+        vertices=surface.vertices,
+        faces=surface.faces,
+        vertex_normals=surface.vertex_normals,
+        process=False,
+        validate=False,
+    )
+
+
+def glb_bytes(surfaces: list[Surface]) -> bytes:
+    """Write glTF 2.0 binary: one named mesh and node per surface."""
+    trimesh = _trimesh()
+    scene = trimesh.Scene()
+    for s in surfaces:
+        scene.add_geometry(_mesh(s), node_name=s.name, geom_name=s.name)
+    data: bytes = scene.export(file_type="glb")
+    return data
+
+
+def stl_bytes(surfaces: list[Surface]) -> bytes:
+    """Binary STL of all surfaces' triangles."""
+    trimesh = _trimesh()
+    mesh = trimesh.util.concatenate([_mesh(s) for s in surfaces]) if len(surfaces) > 1 else _mesh(surfaces[0])
+    data: bytes = mesh.export(file_type="stl")
+    return data
+
+
+def encode(surfaces: list[Surface], suffix: str) -> bytes:
+    """The file's bytes for an extension in :data:`FORMATS`."""
+    if suffix == ".obj":
+        return obj_bytes(surfaces)
+    if suffix == ".glb":
+        return glb_bytes(surfaces)
+    if suffix == ".stl":
+        return stl_bytes(surfaces)
+    raise ValueError(f"unknown mesh format {suffix!r}; expected one of {FORMATS}")
