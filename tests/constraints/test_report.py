@@ -78,7 +78,8 @@ def test_render_writes_frames_and_reports(rendered: tuple[Path, Path, Any]) -> N
     names = {p.name for p in out.iterdir()}
     assert {f"frame_{i:04d}.svg" for i in range(49)} | {"report.json", "report.md"} <= names
     assert not any(n.endswith(".png") for n in names)
-    assert "wrote 51 files for 49 frames" in res.output
+    assert {p.name for p in (out / "overlay").iterdir()} == {f"frame_{i:04d}.svg" for i in range(49)}
+    assert "wrote 100 files for 49 frames" in res.output  # 49 frames, 49 review frames, 2 reports
 
 
 def test_report_json_matches_the_schema(rendered: tuple[Path, Path, Any]) -> None:
