@@ -18,7 +18,7 @@ from .geom import trajectory
 from .geom.basis import CurveBasis
 from .geom.trajectory import Track
 from .scene.model import Curve, Scene, Timing
-from .scene.rules import curve_basis
+from .scene.rules import curve_basis, interpolation_of
 
 Array = NDArray[np.float64]
 
@@ -59,10 +59,14 @@ class CurveRig:
 
 
 def track_of(curve: Curve, scene: Scene) -> Track:
-    """The :class:`Track` of a curve: its keys' times and parameters, method and ends."""
+    """The :class:`Track` of a curve: its keys' times and parameters, method, ends and period.
+
+    A cyclic curve's period defaults to the number of frames in ``timing.frames``. A curve
+    with ``timing_of`` carries the other curve's times, parameters and interpolation
+    (the loader copied them), so the two get equal tracks and share a group.
+    """
     keys = curve.keys
-    method = curve.interpolation.method or scene.interpolation.method
-    ends = curve.interpolation.ends or scene.interpolation.ends
+    method, ends, period = interpolation_of(curve, scene, scene.timing)
 
     def col(name: str) -> tuple[float, ...]:
         values = tuple(float(getattr(k, name)) for k in keys)
@@ -77,6 +81,7 @@ def track_of(curve: Curve, scene: Scene) -> Track:
         bias=col("bias"),
         ease_in=col("ease_in"),
         ease_out=col("ease_out"),
+        period=period,
     )
 
 
@@ -105,6 +110,15 @@ class Rig:
     """A compiled scene: every curve's basis, track and keys."""
 
     curves: dict[str, CurveRig]
+
+    def timing_source(self, name: str) -> str | None:
+        """The curve whose timing ``name`` takes through ``timing_of`` (followed to its end), or ``None``."""
+        seen = {name}
+        other = self.curves[name].source.timing_of
+        while other is not None and other in self.curves and other not in seen:
+            seen.add(other)
+            name, other = other, self.curves[other].source.timing_of
+        return name if len(seen) > 1 else None
 
     @cached_property
     def groups(self) -> tuple[Group, ...]:

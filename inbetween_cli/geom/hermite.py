@@ -37,7 +37,7 @@ def basis(s: Array) -> Array:
     return np.einsum("mj,ij->mi", power, HERMITE)
 
 
-def weights(seg: IntArray, s: Array, t_out: Array, t_in: Array) -> Array:
+def weights(seg: IntArray, s: Array, t_out: Array, t_in: Array, nxt: IntArray | None = None) -> Array:
     """Weights of the keys for points on Hermite segments.
 
     Parameters
@@ -49,6 +49,9 @@ def weights(seg: IntArray, s: Array, t_out: Array, t_in: Array) -> Array:
     t_out, t_in : ndarray, shape (K, K)
         Tangent maps: row ``k`` of ``t_out @ keys`` is the outgoing tangent of key
         ``k``; row ``k`` of ``t_in @ keys`` its incoming tangent.
+    nxt : ndarray of int, shape (m,), optional
+        The key each sample's segment ends at: ``seg + 1`` unless given (a cyclic
+        track's last segment ends at key 0).
 
     Returns
     -------
@@ -57,8 +60,9 @@ def weights(seg: IntArray, s: Array, t_out: Array, t_in: Array) -> Array:
     h = basis(s)
     count = t_out.shape[0]
     m = np.arange(seg.shape[0])
-    w = h[:, 2:3] * t_out[seg] + h[:, 3:4] * t_in[seg + 1]
+    end = seg + 1 if nxt is None else nxt
+    w = h[:, 2:3] * t_out[seg] + h[:, 3:4] * t_in[end]
     np.add.at(w, (m, seg), h[:, 0])
-    np.add.at(w, (m, seg + 1), h[:, 1])
+    np.add.at(w, (m, end), h[:, 1])
     assert w.shape == (seg.shape[0], count)
     return w

@@ -29,6 +29,17 @@ clamped
 Local time ``s`` inside a segment can be remapped per key by ease-out (at the
 segment's first key) and ease-in (at its last key), see :func:`ease`. Times before the
 first key hold the first key, times after the last key hold the last.
+
+Cyclic ends
+-----------
+With ``ends="cyclic"`` the motion repeats every ``period`` frames: the key after the
+last is the first again, at ``t_0 + period``, so there is one more segment (from the
+last key back to the first) and no end key. Every method uses the wrapped
+neighbours (``tcb``/``catmull-rom`` tangents, ``clamped`` slopes), ``natural`` solves
+the periodic spline (its system is cyclic tridiagonal), and a time ``t`` is evaluated
+at ``t_0 + ((t - t_0) mod period)`` instead of being held. The weights stay linear in
+the keys and sum to one, and value and velocity are continuous across the loop point
+(``natural``: the second derivative too).
 """
 
 from __future__ import annotations
@@ -59,6 +70,10 @@ class Track:
         Strictly increasing key times, in frames.
     method, ends : str
     tension, continuity, bias, ease_in, ease_out : tuple of float, length K
+    period : float or None
+        Cycle length in frames, for ``ends="cyclic"`` only (required there): more than
+        ``times[-1] - times[0]``, so the segment from the last key back to the first
+        has positive length.
     """
 
     times: tuple[float, ...]
@@ -69,6 +84,33 @@ class Track:
     bias: tuple[float, ...] = field(default=())
     ease_in: tuple[float, ...] = field(default=())
     ease_out: tuple[float, ...] = field(default=())
+    period: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.ends == "cyclic":
+            if self.period is None:
+                raise ValueError("cyclic ends need a period")
+            if not self.period > self.times[-1] - self.times[0]:
+                raise ValueError(
+                    f"the period {self.period:g} must be more than the keys' span "
+                    f"{self.times[-1] - self.times[0]:g}"
+                )
+        elif self.period is not None:
+            raise ValueError(f"a period applies to cyclic ends only, not {self.ends!r}")
+
+    @property
+    def cyclic(self) -> bool:
+        """Whether the track loops (``ends="cyclic"``)."""
+        return self.ends == "cyclic"
+
+    @property
+    def segment_times(self) -> Array:
+        """Start and end times of the segments: the key times, then ``t_0 + period`` if cyclic."""
+        times = np.asarray(self.times, dtype=np.float64)
+        if self.cyclic:
+            assert self.period is not None
+            return np.append(times, times[0] + self.period)
+        return times
 
     def param(self, name: str) -> Array:
         """Per-key parameter ``name`` as an array, zeros when not given."""
@@ -83,8 +125,8 @@ class Track:
         condition only, so it is solved once, here, and every call of
         :func:`weights` reuses it (thesis eq. 5.11). Shape (K, K), read-only.
         """
-        a, r = natural_system(np.asarray(self.times, dtype=np.float64), self.ends)
-        e = np.linalg.solve(a, r)
+        a, r = natural_system(np.asarray(self.times, dtype=np.float64), self.ends, self.period)
+        e: Array = np.asarray(np.linalg.solve(a, r), dtype=np.float64)
         e.setflags(write=False)
         return e
 
@@ -105,30 +147,56 @@ def ease(s: Array, ease_out: Array, ease_in: Array) -> Array:
     return h[:, 1] + (1.0 - ease_out) * h[:, 2] + (1.0 - ease_in) * h[:, 3]
 
 
+def wrap(track: Track, t: Array) -> Array:
+    """Sample times of a cyclic track brought into its first cycle ``[t_0, t_0 + period)``.
+
+    Other tracks' times are returned as they are. Exact for whole frames: frame
+    ``f + period`` maps to the same time as frame ``f``.
+    """
+    t = np.asarray(t, dtype=np.float64)
+    if not track.cyclic:
+        return t
+    assert track.period is not None
+    t0 = track.times[0]
+    u = t0 + np.mod(t - t0, track.period)
+    # mod of a tiny negative number can round up to the period itself
+    return np.where(u >= t0 + track.period, t0, u)
+
+
+def next_key(track: Track, seg: IntArray) -> IntArray:
+    """The key each segment ends at: ``seg + 1``, or key 0 after a cyclic track's last key."""
+    return (seg + 1) % len(track.times) if track.cyclic else seg + 1
+
+
 def locate(times: Array, t: Array, track: Track) -> tuple[IntArray, Array]:
-    """Segment and eased local time of each sample time (held outside the keys).
+    """Segment and eased local time of each sample time (held outside the keys, or wrapped).
 
     Returns
     -------
     seg : ndarray of int, shape (m,)
-        Index of the segment's first key, in ``[0, K - 2]``.
+        Index of the segment's first key, in ``[0, K - 2]`` (``[0, K - 1]`` when cyclic:
+        segment ``K - 1`` runs from the last key back to the first).
     s : ndarray, shape (m,)
         Local time in ``[0, 1]`` after easing.
     """
-    t = np.asarray(t, dtype=np.float64)
-    seg = np.clip(np.searchsorted(times, t, side="right") - 1, 0, times.shape[0] - 2)
-    s = np.clip((t - times[seg]) / (times[seg + 1] - times[seg]), 0.0, 1.0)
+    t = wrap(track, t)
+    ends = track.segment_times if track.cyclic else times
+    seg = np.clip(np.searchsorted(ends, t, side="right") - 1, 0, ends.shape[0] - 2)
+    s = np.clip((t - ends[seg]) / (ends[seg + 1] - ends[seg]), 0.0, 1.0)
     if track.ease_in or track.ease_out:
-        s = ease(s, track.param("ease_out")[seg], track.param("ease_in")[seg + 1])
+        s = ease(s, track.param("ease_out")[seg], track.param("ease_in")[next_key(track, seg)])
     return seg.astype(np.int64), s
 
 
-def natural_system(times: Array, ends: str) -> tuple[Array, Array]:
+def natural_system(times: Array, ends: str, period: float | None = None) -> tuple[Array, Array]:
     """The global cubic spline's system ``A M = R ρ`` for second derivatives ``M``.
 
     Row ``k`` (interior) is ``h₋ M_{k-1} + 2(h₋ + h₊) M_k + h₊ M_{k+1} =
     6((ρ_{k+1} - ρ_k)/h₊ - (ρ_k - ρ_{k-1})/h₋)``. End rows: ``M = 0`` for
-    ``natural``; zero first derivative for ``zero-velocity``.
+    ``natural``; zero first derivative for ``zero-velocity``. ``cyclic``: every row is
+    interior, with indices modulo ``K`` and the wrapped interval ``t_0 + period -
+    t_{K-1}`` (the periodic spline; ``A`` is cyclic tridiagonal and strictly
+    diagonally dominant, so it is regular for any ``K ≥ 2``).
 
     Returns
     -------
@@ -137,6 +205,18 @@ def natural_system(times: Array, ends: str) -> tuple[Array, Array]:
     k_count = times.shape[0]
     a = np.zeros((k_count, k_count))
     r = np.zeros((k_count, k_count))
+    if ends == "cyclic":
+        if period is None:
+            raise ValueError("cyclic ends need a period")
+        h = np.diff(np.append(times, times[0] + period))
+        for k in range(k_count):
+            prev, nxt = (k - 1) % k_count, (k + 1) % k_count
+            hp, hn = h[prev], h[k]
+            # with two keys prev = next: add, do not overwrite
+            for col, av, rv in ((prev, hp, 6 / hp), (k, 2 * (hp + hn), -6 / hp - 6 / hn), (nxt, hn, 6 / hn)):
+                a[k, col] += av
+                r[k, col] += rv
+        return a, r
     h = np.diff(times)
     for k in range(1, k_count - 1):
         a[k, [k - 1, k, k + 1]] = [h[k - 1], 2 * (h[k - 1] + h[k]), h[k]]
@@ -159,7 +239,7 @@ def condition_number(track: Track) -> float:
     """Condition number of the method's linear system (1 for local methods)."""
     if track.method != "natural" or len(track.times) < 2:
         return 1.0
-    a, _ = natural_system(np.asarray(track.times), track.ends)
+    a, _ = natural_system(np.asarray(track.times), track.ends, track.period)
     return float(np.linalg.cond(a))
 
 
@@ -188,34 +268,41 @@ def weights(track: Track, t: Array) -> Array:
     m = np.arange(t.shape[0])
     if track.method == "step":
         w = np.zeros((t.shape[0], k_count))
-        idx = np.clip(np.searchsorted(times, t, side="right") - 1, 0, k_count - 1)
+        idx = np.clip(np.searchsorted(times, wrap(track, t), side="right") - 1, 0, k_count - 1)
         w[m, idx] = 1.0
         return w
     seg, s = locate(times, t, track)
+    nxt = next_key(track, seg)
     if track.method == "linear":
         w = np.zeros((t.shape[0], k_count))
         np.add.at(w, (m, seg), 1.0 - s)
-        np.add.at(w, (m, seg + 1), s)
+        np.add.at(w, (m, nxt), s)
         return w
     if track.method == "natural":
         if k_count == 2 and track.ends == "natural":
             return weights(Track(track.times, "linear", ease_in=track.ease_in, ease_out=track.ease_out), t)
         e = track.natural_operator  # M = E @ ρ, solved once per track
-        h = (times[seg + 1] - times[seg])[:, None]
+        ends = track.segment_times
+        h = (ends[seg + 1] - ends[seg])[:, None]
         b = s[:, None]
         lo = 1.0 - b
-        w = h**2 / 6.0 * ((lo**3 - lo) * e[seg] + (b**3 - b) * e[seg + 1])
+        w = h**2 / 6.0 * ((lo**3 - lo) * e[seg] + (b**3 - b) * e[nxt])
         np.add.at(w, (m, seg), lo[:, 0])
-        np.add.at(w, (m, seg + 1), b[:, 0])
+        np.add.at(w, (m, nxt), b[:, 0])
         return w
     if track.method == "catmull-rom":
         zeros = np.zeros(k_count)
-        t_out, t_in = tcb.tangent_maps(times, zeros, zeros, zeros, track.ends)
+        t_out, t_in = tcb.tangent_maps(times, zeros, zeros, zeros, track.ends, track.period)
     else:
         t_out, t_in = tcb.tangent_maps(
-            times, track.param("tension"), track.param("continuity"), track.param("bias"), track.ends
+            times,
+            track.param("tension"),
+            track.param("continuity"),
+            track.param("bias"),
+            track.ends,
+            track.period,
         )
-    return hermite.weights(seg, s, t_out, t_in)
+    return hermite.weights(seg, s, t_out, t_in, nxt)
 
 
 def clamped_tangents(track: Track, keys: Array) -> tuple[Array, Array]:
@@ -225,7 +312,8 @@ def clamped_tangents(track: Track, keys: Array) -> tuple[Array, Array]:
     zero where ``δ`` changes sign (an extremum stays a flat key), scaled by ``1 - τ``
     and then limited to ``3 min(|δ₋|, |δ₊|)`` (Fritsch–Carlson), so no tension makes it
     overshoot. End keys use the end condition, with the same limit; as in ``tcb``, their
-    tangents come from the end condition alone, so their tension has no effect.
+    tangents come from the end condition alone, so their tension has no effect. A
+    cyclic track has no end keys: every key's slope comes from its wrapped neighbours.
 
     Parameters
     ----------
@@ -236,10 +324,18 @@ def clamped_tangents(track: Track, keys: Array) -> tuple[Array, Array]:
     d_out, d_in : ndarray, shape (K, c)
         Tangents per unit of local segment time.
     """
+    scale = (1.0 - track.param("tension"))[:, None]
+    if track.cyclic:
+        hn = np.diff(track.segment_times)[:, None]  # segment k: key k to key k + 1 (wrapped)
+        hi = np.diff(np.concatenate([keys, keys[:1]]), axis=0) / hn
+        hp, lo = np.roll(hn, 1, axis=0), np.roll(hi, 1, axis=0)
+        avg = (lo * hn + hi * hp) / (hp + hn) * scale
+        limit = 3.0 * np.minimum(np.abs(lo), np.abs(hi))
+        slope = np.where(lo * hi > 0, np.sign(avg) * np.minimum(np.abs(avg), limit), 0.0)
+        return slope * hn, slope * hp
     times = np.asarray(track.times, dtype=np.float64)
     h = np.diff(times)[:, None]
     delta = np.diff(keys, axis=0) / h
-    scale = (1.0 - track.param("tension"))[:, None]
     slope = np.zeros_like(keys)
     if keys.shape[0] > 2:
         lo, hi = delta[:-1], delta[1:]
@@ -283,8 +379,7 @@ def interpolate(track: Track, keys: Array, t: Array) -> Array:
     if times.shape[0] == 1:
         return np.repeat(keys[:1], np.asarray(t).shape[0], axis=0)
     seg, s = locate(times, t, track)
+    nxt = next_key(track, seg)
     d_out, d_in = clamped_tangents(track, keys)
     h = hermite.basis(s)
-    return (
-        h[:, 0:1] * keys[seg] + h[:, 1:2] * keys[seg + 1] + h[:, 2:3] * d_out[seg] + h[:, 3:4] * d_in[seg + 1]
-    )
+    return h[:, 0:1] * keys[seg] + h[:, 1:2] * keys[nxt] + h[:, 2:3] * d_out[seg] + h[:, 3:4] * d_in[nxt]

@@ -114,18 +114,35 @@ def _message(err: ErrorDetails) -> str:
 
 
 def validate(data: Any, source: Source, file: str) -> Scene:
-    """Validate parsed data; raise :class:`SceneError` with every located problem."""
+    """Validate parsed data; raise :class:`SceneError` with every located problem.
+
+    Curves with ``timing_of`` get the other curve's key times, parameters and
+    interpolation first (:func:`.rules.resolve_timing`), so the validated model carries
+    them like any curve's.
+    """
     if not isinstance(data, dict):
         raise SceneError(
             [Problem(file, 1, 1, "", "a scene file is a mapping with inbetween, canvas, timing and curves")]
         )
+    curves_data, timing_problems, claimed = rules.resolve_timing(data.get("curves"))
+    if claimed:
+        data = {**data, "curves": curves_data}
+    timing_found = [
+        Problem(file, *source.locate(path), format_path(path), msg) for path, msg in timing_problems
+    ]
     try:
         scene = Scene.model_validate(data)
     except ValidationError as err:
-        problems: list[Problem] = []
-        seen: set[str] = set()
+        problems: list[Problem] = list(timing_found)
+        seen: set[str] = {p.path for p in problems}
         for e in err.errors():
             path = _data_path(data, e["loc"])
+            if rules.hidden_by_timing(
+                tuple(path) + ((e["loc"][-1],) if e["type"] == "missing" else ()),
+                e["type"] == "missing",
+                claimed,
+            ):
+                continue
             key = bool(e["loc"]) and e["loc"][-1] == "[key]"  # a bad mapping key: point at the key
             if e["type"] == "unknown_field":
                 path = path + (e["ctx"]["field"],)
@@ -153,10 +170,11 @@ def validate(data: Any, source: Source, file: str) -> Scene:
         scene._refined = refined
     failed = frozenset(str(path[1]) for path, _ in found)
     found += rules.check_parts(scene, scene.timing, list(enumerate(scene.constraints)), failed)
-    if found:
+    if found or timing_found:
         raise SceneError(
             _in_file_order(
-                [Problem(file, *source.locate(path), format_path(path), msg) for path, msg in found]
+                timing_found
+                + [Problem(file, *source.locate(path), format_path(path), msg) for path, msg in found]
             )
         )
     return scene

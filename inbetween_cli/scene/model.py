@@ -28,7 +28,7 @@ Opacity = Annotated[float, Field(strict=True, ge=0.0, le=1.0)]
 Cap = Literal["butt", "round", "square"]
 Join = Literal["miter", "round", "bevel"]
 Method = Literal["step", "linear", "catmull-rom", "tcb", "natural", "clamped"]
-Ends = Literal["natural", "zero-velocity"]
+Ends = Literal["natural", "zero-velocity", "cyclic"]
 assert set(METHODS) == set(Method.__args__) and set(ENDS) == set(Ends.__args__)  # type: ignore[attr-defined]
 
 #: Curve names become SVG ids, so they must be valid XML names without colons.
@@ -92,11 +92,24 @@ class Timing(Model):
     )
 
 
+Period = Annotated[float, Field(strict=True, gt=0, le=LARGEST, allow_inf_nan=False)]
+PERIOD_HELP = (
+    "Cycle length in frames, for ends: cyclic only: the motion repeats every period frames, the "
+    "first key coming round again at first key + period. Default: the number of frames in "
+    "timing.frames (last - first + 1), so frame last + 1 would show frame first's drawing."
+)
+
+
 class Interpolation(Model):
     """How CVs move between keys."""
 
     method: Method = Field("tcb", description="Trajectory method for every CV.")
-    ends: Ends = Field("natural", description="End condition at the first and last key.")
+    ends: Ends = Field(
+        "natural",
+        description="End condition at the first and last key; cyclic: the motion loops, the last "
+        "key leading on to the first again (see period).",
+    )
+    period: Period | None = Field(None, description=PERIOD_HELP)
 
 
 class InterpolationOverride(Model):
@@ -104,6 +117,7 @@ class InterpolationOverride(Model):
 
     method: Method | None = None
     ends: Ends | None = None
+    period: Period | None = Field(None, description=PERIOD_HELP)
 
 
 class Style(Model):
@@ -143,10 +157,37 @@ class KeyStyle(Model):
     _colors = field_validator("stroke", "fill", mode="before")(_color)
 
 
+#: The fields of a key that decide its curve's weights; a curve with ``timing_of`` takes
+#: them from the other curve, and its keys give none of them.
+TIMING_FIELDS = ("t", "tension", "continuity", "bias", "ease_in", "ease_out")
+
+
+def _key_schema(schema: dict[str, Any]) -> None:
+    # t is required unless the curve has timing_of (the Curve schema says which)
+    schema["required"] = [f for f in schema.get("required", []) if f != "t"]
+
+
+def _curve_schema(schema: dict[str, Any]) -> None:
+    # with timing_of: no interpolation and no timing field on a key; without: every key has t
+    schema["if"] = {"required": ["timing_of"]}
+    schema["then"] = {
+        "properties": {
+            "interpolation": False,
+            "keys": {"items": {"not": {"anyOf": [{"required": [f]} for f in TIMING_FIELDS]}}},
+        }
+    }
+    schema["else"] = {"properties": {"keys": {"items": {"required": ["t"]}}}}
+
+
 class Key(Model):
     """A curve drawn at one key time."""
 
-    t: Number = Field(description="Key time in frames (need not be whole).")
+    model_config = ConfigDict(json_schema_extra=_key_schema)
+
+    t: Number = Field(
+        description="Key time in frames (need not be whole). Not given on a curve with timing_of, "
+        "which takes it from the other curve."
+    )
     cvs: list[list[Number]] = Field(description="Control vertices, [x, y] or [x, y, z].")
     tension: Unit = Field(0.0, description="Kochanek–Bartels tension τ (1: zero tangents).")
     continuity: Unit = Field(0.0, description="Kochanek–Bartels continuity χ (-1: corner).")
@@ -161,6 +202,8 @@ class Key(Model):
 class Curve(Model):
     """A spline curve drawn at a few keys."""
 
+    model_config = ConfigDict(json_schema_extra=_curve_schema)
+
     basis: Literal["bezier", "bspline", "polyline"] = "bezier"
     degree: Annotated[int, Field(strict=True, ge=1, le=12)] | None = Field(
         None, description="Segment degree; default 3 (1 for polyline)."
@@ -173,6 +216,13 @@ class Curve(Model):
     )
     style: Style = Style()
     interpolation: InterpolationOverride = InterpolationOverride()
+    timing_of: str | None = Field(
+        None,
+        description="Name of another curve whose timing this one shares: its key times, tension, "
+        "continuity, bias and ease, and its interpolation (method, ends, period). This curve's keys "
+        "then give cvs (and style) only, one key per key of the other curve, in the same order, and "
+        "the two interpolate with the same weights by construction.",
+    )
     correspond: Literal["refine", "none"] = Field(
         "none",
         description="refine: keys may have different CV counts (same basis and degree); keys with "

@@ -8,10 +8,11 @@ problems. Geometry facts (segment counts, parameter ranges) come from
 from __future__ import annotations
 
 import difflib
+from types import SimpleNamespace
 from typing import Any
 
 from ..geom.basis import CurveBasis
-from .model import Curve, CurveRef, Scene, SegmentParam
+from .model import TIMING_FIELDS, Curve, CurveRef, Scene, SegmentParam
 
 # names, indices, and the key times (floats) of a moving parameter
 Path = tuple[str | int | float, ...]
@@ -106,7 +107,7 @@ def check_curve(name: str, curve: Curve) -> list[tuple[Path, str]]:
                         f"expected {dim} coordinates like the curve's other control vertices, got {len(cv)}",
                     )
                 )
-        if k and key.t <= curve.keys[k - 1].t:
+        if k and key.t <= curve.keys[k - 1].t and curve.timing_of is None:  # else the other curve's
             what = "duplicates" if key.t == curve.keys[k - 1].t else "comes before"
             out.append(
                 (
@@ -282,7 +283,11 @@ MAX_NATURAL_KEYS = 2000
 
 def check_natural(scene: Scene, name: str, curve: Curve) -> list[tuple[Path, str]]:
     """Keys of a ``natural`` curve: not too many, and not so close that the spline is ill-conditioned."""
-    if (curve.interpolation.method or scene.interpolation.method) != "natural" or len(curve.keys) < 3:
+    if (
+        (curve.interpolation.method or scene.interpolation.method) != "natural"
+        or len(curve.keys) < 3
+        or curve.timing_of is not None  # the other curve's keys, checked there
+    ):
         return []
     here: Path = ("curves", name, "keys")
     if len(curve.keys) > MAX_NATURAL_KEYS:
@@ -310,6 +315,205 @@ def check_natural(scene: Scene, name: str, curve: Curve) -> list[tuple[Path, str
             f"{ratios[worst] / 2:.3g} units); move the keys apart or use another method, e.g. tcb",
         )
     ]
+
+
+def interpolation_of(curve: Curve, scene: Any, timing: Any) -> tuple[str, str, float | None]:
+    """The method, ends and period in effect for ``curve``.
+
+    ``scene`` needs ``interpolation``; ``timing`` (or ``None`` when unknown) gives the
+    default period of a cyclic curve: the number of frames in ``timing.frames``. The
+    period is ``None`` unless the ends are cyclic.
+    """
+    method = curve.interpolation.method or scene.interpolation.method
+    ends = curve.interpolation.ends or scene.interpolation.ends
+    if ends != "cyclic":
+        return method, ends, None
+    period = curve.interpolation.period or scene.interpolation.period
+    if period is None and timing is not None:
+        period = float(timing.frames[1] - timing.frames[0] + 1)
+    return method, ends, None if period is None else float(period)
+
+
+def check_cyclic(scene: Any, timing: Any) -> list[tuple[Path, str]]:
+    """Periods where they apply, and every cyclic curve's keys within one cycle."""
+    out: list[tuple[Path, str]] = []
+    inherits = False
+    for name, curve in scene.curves.items():
+        here: Path = ("curves", name)
+        _, ends, period = interpolation_of(curve, scene, timing)
+        if curve.timing_of is not None:  # the other curve's keys and interpolation, checked there
+            continue
+        if ends != "cyclic":
+            if curve.interpolation.period is not None:
+                out.append(
+                    (
+                        here + ("interpolation", "period"),
+                        f"a period applies to ends: cyclic only; {name} has {ends} ends",
+                    )
+                )
+            continue
+        inherits = inherits or curve.interpolation.period is None
+        first, last = curve.keys[0].t, curve.keys[-1].t
+        if period is None or len(curve.keys) < 2 or last - first < period:
+            continue
+        if curve.interpolation.period is not None:
+            given = f"interpolation.period of {name}"
+        elif scene.interpolation.period is not None:
+            given = "the scene's interpolation.period"
+        else:
+            f0, f1 = timing.frames
+            given = f"timing.frames {f0}..{f1}, the default period"
+        out.append(
+            (
+                here + ("keys", len(curve.keys) - 1, "t"),
+                f"{name} loops (ends: cyclic) every {period:g} frames ({given}), so its keys must lie "
+                f"within one cycle, before t={first + period:g}, where its first key (t={first:g}) comes "
+                f"round again; this key is at t={last:g}: remove it if it repeats the first drawing, "
+                "or set a longer interpolation.period",
+            )
+        )
+    if scene.interpolation.period is not None and not inherits:
+        out.append(
+            (
+                ("interpolation", "period"),
+                "a period applies to ends: cyclic only, and no curve that takes the scene's period "
+                "has cyclic ends",
+            )
+        )
+    return out
+
+
+def resolve_timing(curves: Any) -> tuple[Any, list[tuple[Path, str]], dict[str, bool]]:
+    """Give the keys of every curve with ``timing_of`` the other curve's timing, in raw data.
+
+    A curve ``a`` with ``timing_of: b`` takes ``b``'s key times, tension, continuity,
+    bias and ease (:data:`~.model.TIMING_FIELDS`, key by key in order) and its
+    ``interpolation``; chains (``a`` → ``b`` → ``c``) take the timing of their last
+    curve. This runs on the parsed file, before validation, so the validated model of
+    ``a`` carries the times and parameters like any curve.
+
+    Parameters
+    ----------
+    curves : Any
+        The file's ``curves`` mapping as parsed (left as it is when not a mapping).
+
+    Returns
+    -------
+    curves : Any
+        A new mapping with the timing copied in (the input is not changed).
+    problems : list of (path, message)
+        Timing fields or ``interpolation`` given on such a curve, unknown curves,
+        cycles, and key counts that differ.
+    claimed : dict
+        ``{name: resolved}`` for every curve with a ``timing_of`` field: ``True`` when its
+        keys got the other curve's timing, ``False`` when they could not.
+    """
+    if not isinstance(curves, dict):
+        return curves, [], {}
+    refs = {str(n): c["timing_of"] for n, c in curves.items() if isinstance(c, dict) and "timing_of" in c}
+    if not refs:
+        return curves, [], {}
+    problems: list[tuple[Path, str]] = []
+    claimed: dict[str, bool] = {}
+    out = dict(curves)
+    cycles: set[frozenset[str]] = set()
+    for name, other in refs.items():
+        claimed[name] = False
+        here: Path = ("curves", name)
+        curve = curves[name]
+        if not isinstance(other, str):
+            continue  # a type error, reported by validation
+        if "interpolation" in curve:
+            problems.append(
+                (
+                    here + ("interpolation",),
+                    f"{name} takes its interpolation (method, ends, period) from {other} (timing_of); "
+                    "remove it here",
+                )
+            )
+        keys = curve.get("keys")
+        for i, key in enumerate(keys if isinstance(keys, list) else []):
+            for field in TIMING_FIELDS if isinstance(key, dict) else ():
+                if field in key:
+                    problems.append(
+                        (
+                            here + ("keys", i, field),
+                            f"{name} takes its key times, tension, continuity, bias and ease from "
+                            f"{other} (timing_of): its keys give cvs (and style) only; remove {field}",
+                        )
+                    )
+        if other not in curves:
+            close = difflib.get_close_matches(other, [str(n) for n in curves], n=1, cutoff=0.5)
+            hint = f"did you mean {close[0]!r}? " if close else ""
+            known = ", ".join(str(n) for n in curves if n != name)
+            problems.append((here + ("timing_of",), f"unknown curve {other!r}; {hint}curves are {known}"))
+            continue
+        chain, root = [name], other
+        while root in refs and root not in chain:
+            chain.append(root)
+            root = refs[root]
+            if not isinstance(root, str) or root not in curves:
+                break
+        if not isinstance(root, str) or root not in curves:
+            continue  # the curve further on names an unknown curve: reported there
+        if root in chain:
+            cycle = chain[chain.index(root) :]
+            if name in cycle and frozenset(cycle) not in cycles:
+                cycles.add(frozenset(cycle))
+                loop = " → ".join([*cycle, root])
+                problems.append(
+                    (
+                        here + ("timing_of",),
+                        f"timing_of goes round in a cycle ({loop}): one curve must have its own timing",
+                    )
+                )
+            continue
+        source = curves[root]
+        own, theirs = curve.get("keys"), source.get("keys") if isinstance(source, dict) else None
+        if not isinstance(own, list) or not isinstance(theirs, list):
+            continue  # reported by validation
+        if len(own) != len(theirs):
+            via = f" (through {', '.join(chain[1:])})" if len(chain) > 1 else ""
+            problems.append(
+                (
+                    here + ("keys",),
+                    f"{name} has {len(own)} key{'s' if len(own) != 1 else ''} but {root}, whose timing it takes"
+                    f"{via}, has {len(theirs)}: give {name} one key per key of {root}, in the same order "
+                    "(cvs only)",
+                )
+            )
+            continue
+        resolved = dict(curve)
+        resolved.pop("interpolation", None)
+        if "interpolation" in source:
+            resolved["interpolation"] = source["interpolation"]
+        resolved["keys"] = [
+            {
+                **{f: v for f, v in mine.items() if f not in TIMING_FIELDS},
+                **{f: theirs_key[f] for f in TIMING_FIELDS if f in theirs_key},
+            }
+            if isinstance(mine, dict) and isinstance(theirs_key, dict)
+            else mine
+            for mine, theirs_key in zip(own, theirs, strict=True)
+        ]
+        out[name] = resolved
+        claimed[name] = True
+    return out, problems, claimed
+
+
+def hidden_by_timing(path: Path, missing: bool, claimed: dict[str, bool]) -> bool:
+    """Whether a validation problem at ``path`` is a consequence of ``timing_of``, not its own.
+
+    A curve that could not take the other's timing has keys without ``t`` (the reason
+    is reported); one that did carries the other curve's values, whose problems are
+    reported at the other curve.
+    """
+    if len(path) < 3 or path[0] != "curves" or str(path[1]) not in claimed:
+        return False
+    copied = (len(path) >= 5 and path[2] == "keys" and path[4] in TIMING_FIELDS) or path[2] == "interpolation"
+    if claimed[str(path[1])]:
+        return copied
+    return missing and len(path) >= 5 and path[2] == "keys" and path[4] == "t"
 
 
 def _curve_names(c: Any) -> set[str]:
@@ -347,6 +551,10 @@ def check_parts(
         if found:
             bad.add(name)
             out.extend(found)
+    healthy = SimpleNamespace(
+        curves={n: c for n, c in scene.curves.items() if n not in bad}, interpolation=scene.interpolation
+    )
+    out.extend(check_cyclic(healthy, timing))
     for index, constraint in constraints:
         if not _curve_names(constraint) & bad:
             out.extend(check_constraint(scene, index, constraint))

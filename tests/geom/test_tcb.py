@@ -65,13 +65,13 @@ def test_tension_one_gives_zero_interior_tangents():
     k = 7
     times = np.cumsum(rng.uniform(0.5, 5.0, k))
     cont, bias = rng.uniform(-1, 1, k), rng.uniform(-1, 1, k)
-    for ends in tcb.ENDS:
+    for ends in tcb.OPEN_ENDS:
         t_out, t_in = tcb.tangent_maps(times, np.ones(k), cont, bias, ends)
         np.testing.assert_array_equal(t_out[1:-1], 0.0)
         np.testing.assert_array_equal(t_in[1:-1], 0.0)
 
 
-@pytest.mark.parametrize("ends", tcb.ENDS)
+@pytest.mark.parametrize("ends", tcb.OPEN_ENDS)
 def test_catmull_rom_equals_tcb_with_zero_parameters_on_uneven_keys(ends):
     rng = np.random.default_rng(1234)
     for _ in range(5):

@@ -7,7 +7,8 @@ from hypothesis import strategies as st
 from numpy.polynomial import polynomial as npoly
 
 from inbetween_cli.geom import trajectory
-from inbetween_cli.geom.trajectory import ENDS, LINEAR_METHODS, Track
+from inbetween_cli.geom.tcb import OPEN_ENDS as ENDS
+from inbetween_cli.geom.trajectory import LINEAR_METHODS, Track
 
 HYP = settings(max_examples=25, deadline=None, derandomize=True, database=None)
 # Fitted derivatives: exact cubic least-squares fit to 9 samples of one segment; the

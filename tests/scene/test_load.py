@@ -527,7 +527,7 @@ def test_unknown_method_in_curve_override() -> None:
 def test_unknown_ends() -> None:
     text = edit(SCENE, "  ends: natural", "  ends: clamped")
     assert problems(text) == [
-        "scene.yaml:13:9: interpolation.ends: 'clamped' is not allowed; expected 'natural' or 'zero-velocity'"
+        "scene.yaml:13:9: interpolation.ends: 'clamped' is not allowed; expected 'natural', 'zero-velocity' or 'cyclic'"
     ]
 
 
