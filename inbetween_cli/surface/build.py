@@ -62,7 +62,7 @@ def surfaces(
     problems = []
     for name in chosen:
         curve, basis = scene.curves[name], rig.curves[name].basis
-        where = loaded.source.locate(("curves", name))
+        where = loaded.source.locate(("curves", name), key=True)
         if len(curve.keys) < 2:
             problems.append(
                 Problem(loaded.path, *where, f"curves.{name}.keys", "a sweep needs two keys or more, got 1")
