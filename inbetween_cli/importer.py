@@ -426,6 +426,7 @@ def _extents(text: str) -> _Extents:
             top[2] += 1
 
     for ev in yaml.parse(text, Loader=yaml.SafeLoader):
+        assert ev.start_mark is not None and ev.end_mark is not None  # the parser marks every event
         if isinstance(ev, (yaml.ScalarEvent, yaml.AliasEvent)):
             start, end = ev.start_mark.index, ev.end_mark.index
             if stack and stack[-1][1] and stack[-1][3]:

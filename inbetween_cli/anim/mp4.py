@@ -40,7 +40,7 @@ EXTRA = "video"
 def ffmpeg_exe() -> str:
     """Path of the ffmpeg binary of ``imageio-ffmpeg``, or a RenderError naming the extra."""
     try:
-        import imageio_ffmpeg  # type: ignore[import-untyped, import-not-found, unused-ignore]
+        import imageio_ffmpeg
     except ImportError:
         raise RenderError(
             f"mp4 output needs the imageio-ffmpeg package: pip install 'inbetween[{EXTRA}]'"

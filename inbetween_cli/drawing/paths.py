@@ -17,11 +17,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import NamedTuple
+from typing import NamedTuple, cast
 
 import numpy as np
 from numpy.typing import NDArray
-from svgelements import SVGLexicalParser  # type: ignore[import-untyped]
+from svgelements import SVGLexicalParser
 
 #: Largest distance (canvas px) between an elliptical arc and its cubic approximation.
 ARC_TOLERANCE = 0.01
@@ -111,7 +111,7 @@ class _Builder:
             return self.initial.copy()
         if value is None:
             raise ValueError("a number is missing")
-        pair: tuple[float, float] = value  # type: ignore[assignment]
+        pair = cast("tuple[float, float]", value)  # svgelements hands a point as a pair
         return np.array([float(pair[0]), float(pair[1])])
 
     def _sub(self) -> Subpath:

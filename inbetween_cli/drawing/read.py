@@ -13,9 +13,10 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import cast
 
 import numpy as np
-from svgelements import Matrix  # type: ignore[import-untyped]
+from svgelements import Matrix
 
 from ..limits import Limits
 from .model import Curve, DrawingError, Drawings, Key, Style
@@ -650,12 +651,10 @@ def read_drawings(
             )
         seen[t] = build.source
     _check_names(builds)
-    order = sorted(range(len(builds)), key=lambda i: key_times[i])  # type: ignore[arg-type,return-value]
+    known = cast("list[float]", key_times)  # each checked not None above
+    order = sorted(range(len(builds)), key=lambda i: known[i])
     names = list(builds[order[0]].curves)
-    keys = [
-        Key(float(key_times[i]), builds[i].source, {n: builds[i].curves[n] for n in names})  # type: ignore[arg-type]
-        for i in order
-    ]
+    keys = [Key(float(known[i]), builds[i].source, {n: builds[i].curves[n] for n in names}) for i in order]
     first = docs[0]
     return Drawings(first.width, first.height, first.background or "#ffffff", keys, warnings)
 

@@ -11,8 +11,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from xml.parsers import expat
 
-import defusedxml  # type: ignore[import-untyped]
-import defusedxml.ElementTree  # type: ignore[import-untyped]
+import defusedxml
+import defusedxml.ElementTree
 
 from .model import DrawingError
 
@@ -114,7 +114,7 @@ def _build(name: str, data: bytes, max_depth: int, max_elements: int) -> Node:
     parser.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
     parser.EntityDeclHandler = _refuse
     parser.UnparsedEntityDeclHandler = _refuse
-    parser.ExternalEntityRefHandler = _refuse  # type: ignore[assignment]
+    parser.ExternalEntityRefHandler = _refuse  # type: ignore[assignment]  # raises: never returns typeshed's int
     stack: list[Node] = []
     roots: list[Node] = []
     count = 0
