@@ -202,3 +202,26 @@ def test_overlay_frame_bytes_are_deterministic() -> None:
     frames.cache_clear()
     again = frames("mickey-b1.yaml", 12, 12)[12][1]
     assert to_svg(first) == to_svg(again) and to_png(first) == to_png(again)
+
+
+def failing_samples() -> list[str]:
+    return ["angle-distance-free.yaml", "clamped.yaml", "mickey-b1.yaml", "mickey.yaml", "tcb-mismatch.yaml"]
+
+
+@pytest.mark.parametrize("name", failing_samples())
+def test_every_failing_sample_shows_its_value(name: str) -> None:
+    """At each violated part's worst frame, its constraint's label gives the value in px, % or degrees."""
+    scene = read_scene(str(SAMPLES / name)).scene
+    job, rig = plan(scene), compile_scene(scene)
+    checked = check(scene, name, job, rig=rig)
+    overlay = overlay_plan(scene, checked, job, rig)
+    bad = [(c.name, p) for c in checked.results for p in c.parts if p.verdict == "violated"]
+    assert bad
+    for constraint, part in bad:
+        i = int(np.flatnonzero(job.frames == part.worst_frame)[0])
+        frame = next(FrameBuilder(scene, rig).frames(job.frames[i : i + 1], job.times[i : i + 1]))
+        review = overlay.annotate(frame, i, float(job.times[i]), rig)
+        shown = [lb for lb in review.labels if lb.halo and f"{constraint}: " in lb.text]
+        assert shown and shown[0].colour == FAIL, (constraint, texts(review))
+        assert re.search(r"[0-9] px|[0-9]% of A₀|[0-9]°", shown[0].text)
+        assert "cross" in verdict_glyphs(review)
