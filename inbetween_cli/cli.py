@@ -166,7 +166,7 @@ _limit_option = click.option(
     "limit",
     multiple=True,
     metavar="NAME=N",
-    help="Raise a resource limit: file-size, values, depth, cvs, keys, frames, work, pixels (see README).",
+    help="Raise a resource limit: file-size, values, depth, cvs, keys, frames, work, pixels (see docs/cli.md).",
 )
 _samples_option = click.option(
     "--samples",
