@@ -15,11 +15,16 @@ from __future__ import annotations
 
 import struct
 import zlib
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from . import caps, clip
 from .frame import RGBA, Frame, FramePath
+
+if TYPE_CHECKING:  # imported where used, so that importing this module loads neither
+    import aggdraw
+    from PIL import Image
 
 
 def _alpha(color: RGBA | None, opacity: float) -> RGBA | None:
@@ -29,7 +34,7 @@ def _alpha(color: RGBA | None, opacity: float) -> RGBA | None:
     return (color[0], color[1], color[2], int(round(color[3] * opacity)))
 
 
-def _path(path: FramePath):  # type: ignore[no-untyped-def]
+def _path(path: FramePath) -> aggdraw.Path:
     import aggdraw
 
     p = aggdraw.Path()
@@ -47,7 +52,7 @@ def _path(path: FramePath):  # type: ignore[no-untyped-def]
     return p
 
 
-def _agg_path(subpaths: list[clip.Subpath]):  # type: ignore[no-untyped-def]
+def _agg_path(subpaths: list[clip.Subpath]) -> aggdraw.Path:
     import aggdraw
 
     p = aggdraw.Path()
@@ -64,7 +69,14 @@ def _agg_path(subpaths: list[clip.Subpath]):  # type: ignore[no-untyped-def]
     return p
 
 
-def _draw_clipped(canvas, path: FramePath, pen, brush, width: int, height: int) -> None:  # type: ignore[no-untyped-def]
+def _draw_clipped(
+    canvas: aggdraw.Draw,
+    path: FramePath,
+    pen: aggdraw.Pen | None,
+    brush: aggdraw.Brush | None,
+    width: int,
+    height: int,
+) -> None:
     """Draw a path that reaches far outside the canvas, clipped first (:mod:`.clip`)."""
     safe = clip.safe_box(width, height)
     reach = 2.0 + (4.0 * path.style.width if pen is not None else 0.0)  # miter joins: 4 × width
@@ -167,7 +179,7 @@ def _draw_labels(frame: Frame, pixels: bytes, mode: str) -> bytes:
     anchors = {"start": "ls", "middle": "ms", "end": "rs"}
     for label in frame.labels:
         font = ImageFont.load_default(size=label.size)
-        halo = {}
+        halo: dict[str, Any] = {}  # ImageDraw.text keywords
         if label.halo is not None:
             halo = {"stroke_width": max(1, round(label.size / 8)), "stroke_fill": label.halo}
         draw.text(
@@ -181,7 +193,7 @@ def _draw_labels(frame: Frame, pixels: bytes, mode: str) -> bytes:
     return image.tobytes()
 
 
-def draw(frame: Frame):  # type: ignore[no-untyped-def]
+def draw(frame: Frame) -> Image.Image:
     """Draw ``frame`` into a new :class:`PIL.Image.Image` (the pixels of :func:`raster`)."""
     from PIL import Image
 
@@ -212,7 +224,7 @@ def _compress(data: bytes | np.ndarray, level: int) -> bytes:
     try:
         from zlib_ng import zlib_ng
     except ImportError:  # pragma: no cover - zlib-ng is a dependency; keep working without it
-        return zlib.compress(data, level)
+        return zlib.compress(data, level)  # type: ignore[arg-type]  # numpy types ndarray a buffer for 3.12+
     return zlib_ng.compress(data, level)
 
 

@@ -9,11 +9,16 @@ from __future__ import annotations
 
 import re
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from .frame import RGBA, Frame, FramePath, PathStyle
+
+if TYPE_CHECKING:  # imported where used, so that importing this module does not load it
+    import svgwrite
+    import svgwrite.container
 
 # Every number is first written with exactly 3 decimals; these cut the trailing zeros
 # (".000", then "00" or "0" after the kept digits) and the sign of a rounded zero.
@@ -135,7 +140,7 @@ def to_svg_reference(frame: Frame) -> str:
     return drawing.tostring() + "\n"
 
 
-def _overlay_group(drawing, frame: Frame):  # type: ignore[no-untyped-def]
+def _overlay_group(drawing: svgwrite.Drawing, frame: Frame) -> svgwrite.container.Group:
     """``<g class="overlay">``: the overlay's paths, glyphs and labels (see :class:`~.frame.Frame`).
 
     Overlay paths carry their name as ``class`` (names repeat, ids may not); each
@@ -183,7 +188,7 @@ def _overlay_group(drawing, frame: Frame):  # type: ignore[no-untyped-def]
     return group
 
 
-def _drawing(width: int, height: int, background: RGBA | None):  # type: ignore[no-untyped-def]
+def _drawing(width: int, height: int, background: RGBA | None) -> svgwrite.Drawing:
     """An svgwrite drawing with the canvas and its background, no curves yet."""
     import svgwrite
 
@@ -261,7 +266,7 @@ def _number_fields(values: NDArray[np.float64]) -> list[object] | None:
     fields[:, 0] = np.where(negative & (whole == 0), "-", "")
     fields[:, 1] = np.where(negative, -whole, whole)
     fields[:, 2] = _FRACTION_OBJECTS[frac]
-    return fields.reshape(-1).tolist()  # type: ignore[no-any-return]
+    return fields.reshape(-1).tolist()
 
 
 @lru_cache(maxsize=64)
