@@ -29,7 +29,7 @@ Cap = Literal["butt", "round", "square"]
 Join = Literal["miter", "round", "bevel"]
 Method = Literal["step", "linear", "catmull-rom", "tcb", "natural", "clamped"]
 Ends = Literal["natural", "zero-velocity", "cyclic"]
-assert set(METHODS) == set(Method.__args__) and set(ENDS) == set(Ends.__args__)  # type: ignore[attr-defined]
+assert set(METHODS) == set(Method.__args__) and set(ENDS) == set(Ends.__args__)  # type: ignore[attr-defined]  # a Literal has __args__ at runtime
 
 #: Curve names become SVG ids, so they must be valid XML names without colons.
 CURVE_NAME = r"^[A-Za-z_][A-Za-z0-9_.-]*$"
