@@ -53,6 +53,8 @@ EXPECTED: dict[str, dict[str, str]] = {
     "bouncing-ball.yaml": {},
     "gallery.yaml": {},
     "walk-cycle.json": {},
+    "vase.yaml": {},
+    "branch-tube.yaml": {"branch-on-trunk": "guaranteed"},
 }
 
 #: (sample, constraint) → (the criterion that fails, a phrase of its reason), for every
