@@ -53,6 +53,7 @@ EXPECTED: dict[str, dict[str, str]] = {
     "bouncing-ball.yaml": {},
     "gallery.yaml": {},
     "walk-cycle.json": {},
+    "lantern-cycle.yaml": {"tassel-on-lantern": "guaranteed"},
     "vase.yaml": {},
     "branch-tube.yaml": {"branch-on-trunk": "guaranteed"},
 }
@@ -79,7 +80,8 @@ def results(name: str) -> dict[str, ConstraintResult]:
 def test_every_sample_is_listed() -> None:
     assert set(SCENES) == set(EXPECTED), "add new samples to EXPECTED (and remove deleted ones)"
     others = {p.name for p in SAMPLES.iterdir()} - set(SCENES)
-    assert others == {"README.md"}, "samples/ holds scenes and its README only"
+    # samples/drawn/: drawings and the scenes `inbetween import` made of them (tests/importing/)
+    assert others == {"README.md", "drawn"}, "samples/ holds scenes, its README and drawn/ only"
 
 
 def test_every_sample_has_a_generator() -> None:
@@ -170,10 +172,10 @@ def test_violations_are_visible() -> None:
         ("tcb-mismatch.yaml", "tail-on-body", 3.0),
         ("angle-distance-free.yaml", "bob-distance", 20.0),
     ]:
-        point = max(p.max_residual for p in results(name)[cname].parts if p.unit == "scene units")
+        point = max(p.max_residual for p in results(name)[cname].parts if p.unit == "px")
         assert point > least, (name, cname, point)
     assert results("mickey.yaml")["head-area"].parts[0].max_residual > 0.1  # the area drops > 10 %
-    assert results("angle-distance-free.yaml")["bob-angle"].parts[0].max_residual > 0.5  # radians
+    assert results("angle-distance-free.yaml")["bob-angle"].parts[0].max_residual > 0.5  # degrees
 
 
 @pytest.mark.parametrize("name", sorted(n for n, cs in EXPECTED.items() if cs))
