@@ -34,6 +34,7 @@ SAMPLES: dict[str, str] = {
     "bouncing-ball.yaml": "bouncing_ball",
     "gallery.yaml": "gallery",
     "walk-cycle.json": "walk_cycle",
+    "lantern-cycle.yaml": "lantern_cycle",
     "vase.yaml": "vase",
     "branch-tube.yaml": "branch_tube",
 }
