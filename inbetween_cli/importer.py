@@ -61,7 +61,7 @@ SCHEMA_URL_LESS = "scene.schema.json"
 _REPO = Path(__file__).resolve().parent.parent
 
 
-class ImportError_(InbetweenError):
+class SceneEditError(InbetweenError):
     """The drawings cannot be put into the scene (a curve of another kind, an unreadable scene)."""
 
 
@@ -468,7 +468,7 @@ def merge_into(text: str, scene: Any, file: str, imported: Imported) -> tuple[st
 
     Raises
     ------
-    ImportError_
+    SceneEditError
         A curve of the scene that is not an open or closed cubic Bézier like the drawing's,
         or a text this editor cannot place edits in.
     """
@@ -476,7 +476,7 @@ def merge_into(text: str, scene: Any, file: str, imported: Imported) -> tuple[st
     try:
         ext = _extents(text)
     except (yaml.YAMLError, ValueError) as err:
-        raise ImportError_(f"{file}: cannot edit this file in place: {err}") from None
+        raise SceneEditError(f"{file}: cannot edit this file in place: {err}") from None
     notes: list[str] = []
     edits: list[tuple[int, int, str]] = []
     problems: list[Problem] = []
@@ -505,7 +505,7 @@ def merge_into(text: str, scene: Any, file: str, imported: Imported) -> tuple[st
             continue
         span = ext.nodes.get(where + ("keys",))
         if span is None:
-            raise ImportError_(f"{file}: no position for curves.{name}.keys")
+            raise SceneEditError(f"{file}: no position for curves.{name}.keys")
         style_model = old.style if isinstance(old.style, SceneStyle) else SceneStyle()
         base = {k: getattr(style_model, k) for k in SCENE_STYLE_DEFAULTS if hasattr(style_model, k)}
         previous = {
@@ -529,7 +529,7 @@ def merge_into(text: str, scene: Any, file: str, imported: Imported) -> tuple[st
     if new_curves:
         span = ext.nodes.get(("curves",))
         if span is None:
-            raise ImportError_(f"{file}: no position for curves")
+            raise SceneEditError(f"{file}: no position for curves")
         start, end = span
         if ext.flow[("curves",)]:
             close = text.rindex("}", start, end)

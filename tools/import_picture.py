@@ -58,6 +58,7 @@ def naive(key: np.ndarray, segments: int) -> np.ndarray:
 
 def draw_panel(draw: ImageDraw.ImageDraw, x0: float, keys: list[np.ndarray], title: str) -> None:
     """Both keys in grey with their CVs (the start filled), the inbetween at t = 1/2 in red."""
+
     def xy(p: np.ndarray) -> tuple[float, float]:
         return (SCALE * (x0 + p[0]), SCALE * (PAD + 24 + p[1]))
 
