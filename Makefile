@@ -19,10 +19,10 @@ $(RUN_STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e .
 	touch $(RUN_STAMP)
 
-# the test, lint and type-checking tools on top, and the video extra so that the MP4 tests run:
-# `pip install -e '.[dev,video]'`
+# the test, lint and type-checking tools on top, and the video and mesh extras so that the MP4,
+# glTF and STL tests run (and mypy sees trimesh): `pip install -e '.[dev,video,mesh]'`
 $(DEV_STAMP): $(RUN_STAMP) pyproject.toml
-	$(BIN)/python -m pip install --quiet -e '.[dev,video]'
+	$(BIN)/python -m pip install --quiet -e '.[dev,video,mesh]'
 	touch $(DEV_STAMP)
 
 demo: $(RUN_STAMP)
