@@ -87,3 +87,15 @@ def test_last_key_time_is_the_end_of_the_last_segment() -> None:
     keys = np.array([[0.0], [1.0], [1.0], [2.0], [13.0]])
     got = velocity.rates(track, keys, np.array([41.0, 10.0]))
     np.testing.assert_allclose(got[:, 0], [1.0, 0.0])
+
+
+@pytest.mark.parametrize("method", ["linear", "catmull-rom", "tcb", "natural"])
+def test_cyclic_rates_match_central_differences(method: str) -> None:
+    """Tracks with ``ends="cyclic"`` (a period), where the trajectory module offers them."""
+    if "period" not in Track.__dataclass_fields__:
+        pytest.skip("this trajectory module has no cyclic ends")
+    track = Track(TIMES, method, ends="cyclic", period=50.0, tension=(0.2, 0, -0.3, 0, 0.1))  # type: ignore[call-arg]
+    t = inner_times(track)
+    h = 1e-5
+    fd = (trajectory.weights(track, t + h) - trajectory.weights(track, t - h)) / (2 * h)
+    np.testing.assert_allclose(velocity.rate_weights(track, t), fd, atol=1e-8)
