@@ -78,10 +78,13 @@ def _frame_span(
 
 
 def _formats_option(value: str) -> tuple[str, ...]:
+    from .pipeline import ALL_FORMATS
+
     parts = tuple(p.strip().lower() for p in value.split(",") if p.strip())
-    bad = [p for p in parts if p not in ("svg", "png")]
+    bad = [p for p in parts if p not in ALL_FORMATS]
     if bad or not parts:
-        raise click.BadParameter(f"{value!r}: expected svg, png or svg,png")
+        shown = repr(bad[0]) if bad else repr(value)
+        raise click.BadParameter(f"{shown}: expected a comma list of {', '.join(ALL_FORMATS)}")
     return tuple(dict.fromkeys(parts))
 
 
@@ -196,12 +199,27 @@ _strict_option = click.option("--strict", is_flag=True, help="Exit 1 when any co
     help="Render only frames A..B (inclusive) of the scene's range.",
 )
 @click.option(
-    "--format", "fmt", default="svg,png", show_default=True, metavar="LIST", help="svg, png or svg,png."
+    "--format",
+    "fmt",
+    default="svg,png",
+    show_default=True,
+    metavar="LIST",
+    help="Comma list of svg, png (a file per frame) and gif, apng, mp4, lottie, html "
+    "(animation.gif, animation.apng, animation.mp4, animation.json, index.html).",
 )
 @click.option(
     "--overlay",
     is_flag=True,
-    help="Also write review frames showing each constraint into DIR/overlay/ (the frames stay clean).",
+    help="Also write review frames showing each constraint into DIR/overlay/ (the frames stay clean), "
+    "and the overlay layer of index.html.",
+)
+@click.option(
+    "--onion",
+    type=click.IntRange(0, 100),
+    default=0,
+    show_default=True,
+    help="Also write review frames with the N drawings before (red) and after (blue) ghosted "
+    "into DIR/onion/ (the frames stay clean).",
 )
 @_samples_option
 @_strict_option
@@ -227,6 +245,7 @@ def render(
     frames: str | None,
     fmt: str,
     overlay: bool,
+    onion: int,
     samples: int,
     strict: bool,
     limit: tuple[str, ...],
@@ -238,6 +257,10 @@ def render(
 ) -> None:
     """Render SCENE's frames into DIR as frame_NNNN.svg / .png, with report.json and report.md.
 
+    Animated formats write one file each: animation.gif, animation.apng,
+    animation.mp4 (the video extra), animation.json (Lottie) and index.html (a
+    player with onion skin, the overlay and each constraint's residual over time).
+
     Exit status 1 when a constraint is violated or broken at the keys (with --strict,
     also when one is only observed), 2 for invalid input or output that cannot be
     written. Files in DIR that this tool did not write are never overwritten (unless
@@ -247,6 +270,15 @@ def render(
     formats = _formats_option(fmt)
     limits = _limits(limit)
     shard_k_n = _shard_option(shard)
+    animated = [f for f in formats if f not in ("svg", "png")]
+    if shard_k_n is not None and animated:
+        raise click.BadParameter(
+            f"cannot write {', '.join(animated)} for one shard: an animation needs every frame; "
+            "render the animated formats in a job of their own, without --shard",
+            param_hint="--shard",
+        )
+    import os
+
     from .pipeline import check, overlay_plan, plan
     from .pipeline import render as run
     from .scene.load import read_scene
@@ -274,6 +306,9 @@ def render(
             "force": force,
             "resume": resume,
             "jobs": jobs or default_jobs(),
+            "onion": onion,
+            "results": checked.results,
+            "title": os.path.basename(scene),
         }
         if not quiet and sys.stderr.isatty():
             with click.progressbar(

@@ -21,22 +21,34 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import __version__
+from .anim.feed import ANIMATED as ANIMATED_FORMATS
+from .anim.feed import AnimationFeed, constraint_series, file_name
 from .constraints.check import Checker, ConstraintResult
 from .constraints.parts import expand
 from .errors import RenderError
 from .limits import DEFAULT, LimitExceeded, Limits, exceeded
 from .outfolder.atomic import ensure_dir, sync_folder, write_atomic
-from .outfolder.manifest import OutputFolder, sha256
+from .outfolder.manifest import OutputFolder, file_sha256, sha256
 from .render.build import FrameBuilder
 from .render.frame import Frame, Marker
 from .render.overlay import Overlay, plan_overlay
 from .report import Report, build_report, to_json, to_markdown
+from .review.onion import onion_frames
 from .scene.model import Scene
 from .timeline import Rig, compile_scene, drawing_times, frame_numbers
 
+#: Still formats: one file per frame, ``frame_NNNN.svg`` / ``.png`` (the default).
 FORMATS = ("svg", "png")
+#: Animated formats: one file per render (:mod:`~inbetween_cli.anim.feed`).
+ANIMATED = ANIMATED_FORMATS
+#: Every format ``--format`` takes.
+ALL_FORMATS = FORMATS + ANIMATED
+#: Formats drawn into pixels (the ``pixels`` limit applies to them).
+RASTER_FORMATS = ("png", "gif", "apng", "mp4")
 #: Subfolder of the review frames with the constraint overlay (``--overlay``).
 OVERLAY_DIR = "overlay"
+#: Subfolder of the review frames with the onion skin (``--onion N``).
+ONION_DIR = "onion"
 #: Frames interpolated per matrix product.
 BLOCK = 64
 
@@ -48,12 +60,22 @@ def frame_name(number: int, fmt: str) -> str:
 
 @dataclass(frozen=True)
 class RenderPlan:
-    """What to render: frame numbers, drawing times and formats."""
+    """What to render: frame numbers, drawing times and formats (still and animated)."""
 
     frames: np.ndarray
     times: np.ndarray
     formats: tuple[str, ...]
     shard: tuple[int, int] | None = None
+
+    @property
+    def stills(self) -> tuple[str, ...]:
+        """The still formats among :attr:`formats`: one file per frame."""
+        return tuple(f for f in self.formats if f in FORMATS)
+
+    @property
+    def animated(self) -> tuple[str, ...]:
+        """The animated formats among :attr:`formats`: one file for the job."""
+        return tuple(f for f in self.formats if f in ANIMATED)
 
 
 def shard_slice(count: int, shard: tuple[int, int]) -> slice:
@@ -72,15 +94,17 @@ def check_limits(scene: Scene, selected: int, frames: int, formats: tuple[str, .
     Raises
     ------
     LimitExceeded
-        More frames than ``limits.frames`` selected, a PNG frame of more pixels than
-        ``limits.pixels`` (only when ``formats`` holds ``png``), or more CV evaluations
+        More frames than ``limits.frames`` selected, a frame of more pixels than
+        ``limits.pixels`` (only when ``formats`` holds a raster format: png, gif,
+        apng, mp4), or more CV evaluations
         (``frames`` × CVs of one frame) than ``limits.work``.
     """
     if selected > limits.frames:
         raise LimitExceeded(exceeded("frames", selected, limits.frames, "frames"))
     pixels = scene.canvas.width * scene.canvas.height
-    if "png" in formats and pixels > limits.pixels:
-        what = f"pixels in a PNG frame ({scene.canvas.width:,} × {scene.canvas.height:,})"
+    drawn = [f for f in RASTER_FORMATS if f in formats]
+    if drawn and pixels > limits.pixels:
+        what = f"pixels in a {drawn[0].upper()} frame ({scene.canvas.width:,} × {scene.canvas.height:,})"
         raise LimitExceeded(exceeded(what, pixels, limits.pixels, "pixels"))
     cvs = sum(len(c.keys[0].cvs) for c in scene.curves.values())
     if frames * cvs > limits.work:
@@ -106,7 +130,15 @@ def plan(
     ------
     LimitExceeded
         The job asks for more than ``limits`` allow (see :func:`check_limits`).
+    RenderError
+        ``shard`` with an animated format: an animation needs every frame.
     """
+    animated = [f for f in formats if f in ANIMATED]
+    if shard is not None and animated:
+        raise RenderError(
+            f"--shard cannot write {', '.join(animated)}: an animation needs every frame; "
+            "render the animated formats without --shard (or with --frames)"
+        )
     lo, hi = scene.timing.frames
     lo = lo if first is None else max(lo, first)
     hi = hi if last is None else min(hi, last)
@@ -215,6 +247,11 @@ def overlay_name(number: int, fmt: str) -> str:
     return f"{OVERLAY_DIR}/{frame_name(number, fmt)}"
 
 
+def onion_name(number: int, fmt: str) -> str:
+    """``onion/frame_0007.svg``: frame 7 with its neighbouring drawings ghosted (``--onion``)."""
+    return f"{ONION_DIR}/{frame_name(number, fmt)}"
+
+
 def overlay_plan(scene: Scene, checked: Checked, job: RenderPlan, rig: Rig | None = None) -> Overlay:
     """The review overlay of ``job`` (see :mod:`~inbetween_cli.render.overlay`) from its checked results."""
     rig = rig or compile_scene(scene)
@@ -257,9 +294,29 @@ WORKER_BLOCK = 8
 #: Seconds between manifest saves while rendering (and once at the end).
 FLUSH_EVERY = 2.0
 
-#: What every block of a render needs: the frame builder, the job, its overlay (or
-#: ``None``) and the output folder.
-State = tuple[FrameBuilder, RenderPlan, Overlay | None, str]
+
+@dataclass(frozen=True)
+class State:
+    """What every block of a render needs (picklable, for worker processes).
+
+    Attributes
+    ----------
+    builder : FrameBuilder
+    job : RenderPlan
+    overlay : Overlay or None
+        Review frames into ``overlay/`` (``--overlay``).
+    onion : int
+        Drawings ghosted before and after each frame into ``onion/`` (``--onion``); 0: none.
+    out_dir : str
+    """
+
+    builder: FrameBuilder
+    job: RenderPlan
+    overlay: Overlay | None
+    onion: int
+    out_dir: str
+
+
 #: A block of frames: indices into the job, and names among theirs not to write (up to date).
 Block = tuple[NDArray[np.int64], frozenset[str]]
 
@@ -312,18 +369,14 @@ def release_memory() -> None:
         trim(0)
 
 
-def _render_block(
-    builder: FrameBuilder,
-    job: RenderPlan,
-    overlay: Overlay | None,
-    out_dir: str,
-    task: Block,
-) -> list[tuple[str, str]]:
-    """Build, encode and write the frames of ``task`` (indices into the job); ``(name, sha256)``.
+def _render_block(state: State, task: Block) -> list[tuple[str, str]]:
+    """Build, encode and write the still files of ``task`` (indices into the job); ``(name, sha256)``.
 
-    With ``overlay``, each frame's review frame is written too, into ``overlay/``;
-    names in the task's set (up to date, ``resume``) are not written.
+    Each frame in the job's still formats; with an overlay its review frame too, into
+    ``overlay/``; with onion skin its onion frame, into ``onion/``. Names in the task's
+    set (up to date, ``resume``) are not written.
     """
+    builder, job, overlay, out_dir = state.builder, state.job, state.overlay, state.out_dir
     block, skip = task
     done: list[tuple[str, str]] = []
 
@@ -332,37 +385,49 @@ def _render_block(
         write_atomic(os.path.join(out_dir, *name.split("/")), data, sync=False)
         done.append((name, sha256(data)))
 
+    stills = job.stills
     try:
         frames = builder.frames(job.frames[block], job.times[block])
+        onions: Iterator[Frame] | None = None
+        if state.onion and stills:
+            timing = builder.scene.timing
+            onions = onion_frames(builder, timing, job.frames[block], job.times[block], state.onion)
         for i, (index, frame) in enumerate(zip(block.tolist(), frames, strict=True)):
-            for fmt in job.formats:
+            for fmt in stills:
                 name = frame_name(frame.number, fmt)
                 if name not in skip:
                     put(name, frame, fmt)
             if overlay is not None:
-                names = [overlay_name(frame.number, fmt) for fmt in job.formats]
+                names = [overlay_name(frame.number, fmt) for fmt in stills]
                 if any(n not in skip for n in names):
                     review = overlay.annotate(frame, index, float(job.times[index]), builder.rig)
-                    for name, fmt in zip(names, job.formats, strict=True):
+                    for name, fmt in zip(names, stills, strict=True):
                         if name not in skip:
                             put(name, review, fmt)
+            if onions is not None:
+                ghosted = next(onions)
+                for fmt in stills:
+                    name = onion_name(frame.number, fmt)
+                    if name not in skip:
+                        put(name, ghosted, fmt)
             if i % TRIM_EVERY == TRIM_EVERY - 1:
                 release_memory()
     except RenderError as err:  # disk full, no permission: the files done so far are recorded
         err.done = done  # type: ignore[attr-defined]
         raise
     finally:
-        sync_folder(out_dir)  # the renames of the block's files, flushed once
-        if overlay is not None:
-            sync_folder(os.path.join(out_dir, OVERLAY_DIR))
+        if done:
+            sync_folder(out_dir)  # the renames of the block's files, flushed once
+            for sub in (OVERLAY_DIR, ONION_DIR):
+                if any(n.startswith(sub + "/") for n, _ in done):
+                    sync_folder(os.path.join(out_dir, sub))
     release_memory()
     return done
 
 
 def _worker_block(task: Block) -> list[tuple[str, str]]:
     assert _WORKER is not None
-    builder, job, overlay, out_dir = _WORKER
-    return _render_block(builder, job, overlay, out_dir, task)
+    return _render_block(_WORKER, task)
 
 
 def start_method() -> str:
@@ -388,7 +453,7 @@ def _blocks_in_order(state: State, blocks: list[Block], jobs: int) -> Iterator[l
     """
     if jobs <= 1 or len(blocks) <= 1:
         for block in blocks:
-            yield _render_block(*state, block)
+            yield _render_block(state, block)
         return
     context = multiprocessing.get_context(start_method())
     with ProcessPoolExecutor(jobs, mp_context=context, initializer=_init_worker, initargs=(state,)) as pool:
@@ -417,39 +482,72 @@ def render(
     force: bool = False,
     resume: bool = False,
     jobs: int = 1,
+    onion: int = 0,
+    results: list[ConstraintResult] | None = None,
+    title: str = "inbetween",
 ) -> RenderResult:
     """Render ``job`` (and ``report``) into ``out_dir`` under its manifest and lock.
 
-    With ``overlay`` (:func:`overlay_plan`), every frame's review frame is written as
-    well, ``overlay/frame_NNNN.*`` in the same formats; the frames themselves are the
-    same bytes as without it. With ``jobs > 1`` frames are built, drawn, encoded and
-    written by that many worker processes, a few frames at a time; results are
-    recorded in frame order and the files are the same bytes as with one process.
-    ``resume`` writes only the files that are missing, changed or made from other
-    inputs.
+    Still formats give one file per frame; animated formats (:data:`ANIMATED`) one
+    file each (:func:`~inbetween_cli.anim.feed.file_name`), fed every frame in frame
+    order by this process (:class:`~inbetween_cli.anim.feed.AnimationFeed`), so their
+    memory stays flat and their bytes do not depend on ``jobs``. With ``overlay``
+    (:func:`overlay_plan`), every frame's review frame is written as well,
+    ``overlay/frame_NNNN.*`` in the still formats, and the HTML player gets its
+    overlay layer; with ``onion`` > 0, ``onion/frame_NNNN.*`` show each frame with
+    the ``onion`` drawings before and after it ghosted. The frames themselves are the
+    same bytes either way. With ``jobs > 1`` the still files are built, drawn,
+    encoded and written by that many worker processes, a few frames at a time;
+    results are recorded in frame order and the files are the same bytes as with
+    one process. ``resume`` writes only the files that are missing, changed or made
+    from other inputs; an animated file is all or nothing: when it is not up to date
+    it is written again in full (every frame is built for it, only stale still files
+    are written). ``results`` (the checker's) give the player's residual series
+    when the report's parts carry none; ``title`` is the player's.
 
     Raises
     ------
     RenderError
-        Foreign files in the way (without ``force``), another render running, or a
-        write that fails; files finished before the failure stay.
+        Foreign files in the way (without ``force``), another render running, a
+        write that fails, animated formats with a shard, or a format whose package
+        is missing (mp4); files finished before the failure stay.
     """
     builder = FrameBuilder(scene, rig or compile_scene(scene))
     key = scene_hash(scene)
+    if job.shard is not None and job.animated:
+        raise RenderError(f"--shard cannot write {', '.join(job.animated)}: an animation needs every frame")
+    stills = job.stills
+    animations = {file_name(fmt): fmt for fmt in job.animated}
+    first = int(job.frames[0]) if job.frames.shape[0] else 0
+    last = int(job.frames[-1]) if job.frames.shape[0] else -1
+    report_json = to_json(report).encode("utf-8") if report is not None else b""
 
     def inputs(name: str) -> str:
-        made = "overlay" if name.startswith(OVERLAY_DIR + "/") else "plain"
+        if name in animations:  # made from every frame of the job (and the player from the report)
+            made = f"animation {first}..{last}"
+            if animations[name] == "html":
+                made += f" overlay={overlay is not None} report={sha256(report_json)}"
+        elif name.startswith(OVERLAY_DIR + "/"):
+            made = "overlay"
+        elif name.startswith(ONION_DIR + "/"):
+            made = f"onion {onion}"
+        else:
+            made = "plain"
         return sha256(f"{key}\n{name}\n{made}".encode())
 
     def names_of(number: int) -> list[str]:
-        names = [frame_name(number, fmt) for fmt in job.formats]
+        names = [frame_name(number, fmt) for fmt in stills]
         if overlay is not None:
-            names += [overlay_name(number, fmt) for fmt in job.formats]
+            names += [overlay_name(number, fmt) for fmt in stills]
+        if onion:
+            names += [onion_name(number, fmt) for fmt in stills]
         return names
 
     written: list[str] = []
     skipped: list[str] = []
     with OutputFolder(out_dir, key, force) as out:
+        stale = [n for n in animations if not (resume and out.up_to_date(n, inputs(n)))]
+        skipped += [n for n in animations if n not in stale]
         todo: list[int] = []
         kept: dict[int, frozenset[str]] = {}  # up to date among the names of a frame in todo
         wanted: list[str] = []
@@ -457,46 +555,76 @@ def render(
             names = names_of(int(number))
             fresh = [n for n in names if resume and out.up_to_date(n, inputs(n))]
             skipped += fresh
-            if len(fresh) < len(names):
+            if len(fresh) < len(names) or stale:  # a stale animation needs every frame
                 todo.append(i)
                 kept[i] = frozenset(fresh)
                 wanted += [n for n in names if n not in kept[i]]
         report_files = []
         if report is not None:
             json_name, md_name = report_names(job.shard)
-            report_files = [
-                (json_name, to_json(report).encode("utf-8")),
-                (md_name, to_markdown(report).encode("utf-8")),
-            ]
-        out.claim(wanted + [n for n, _ in report_files])
-        if overlay is not None and wanted:
-            ensure_dir(os.path.join(out_dir, OVERLAY_DIR))
-        out.pending([(n, inputs(n)) for n in wanted])  # claimed before any is written
-        if progress and skipped:
-            progress(len(job.frames) - len(todo))
-        index = np.array(todo, dtype=np.int64)
-        size = BLOCK if jobs <= 1 else WORKER_BLOCK
-        blocks: list[Block] = []
-        for s in range(0, index.shape[0], size):
-            part = index[s : s + size]
-            blocks.append((part, frozenset().union(*(kept[int(i)] for i in part))))
-        saved = time.monotonic()
+            report_files = [(json_name, report_json), (md_name, to_markdown(report).encode("utf-8"))]
+        out.claim(wanted + stale + [n for n, _ in report_files])
+        for sub, on in ((OVERLAY_DIR, overlay is not None), (ONION_DIR, onion > 0)):
+            if on and any(n.startswith(sub + "/") for n in wanted):
+                ensure_dir(os.path.join(out_dir, sub))
+        feed = None
+        if stale:  # opened before anything is written: a missing package (mp4) stops the render here
+            feed = AnimationFeed(
+                [animations[n] for n in stale],
+                out_dir,
+                width=scene.canvas.width,
+                height=scene.canvas.height,
+                fps=scene.timing.fps,
+                title=title,
+                overlay=overlay,
+                rig=builder.rig,
+            )
         try:
-            for (block, _), done in zip(
-                blocks, _blocks_in_order((builder, job, overlay, out_dir), blocks, jobs), strict=False
-            ):
-                for name, digest in done:
+            out.pending([(n, inputs(n)) for n in wanted + stale])  # claimed before any is written
+            if progress and len(todo) < len(job.frames):
+                progress(len(job.frames) - len(todo))
+            index = np.array(todo, dtype=np.int64)
+            size = BLOCK if jobs <= 1 else WORKER_BLOCK
+            blocks: list[Block] = []
+            for s in range(0, index.shape[0], size):
+                part = index[s : s + size]
+                blocks.append((part, frozenset().union(*(kept[int(i)] for i in part))))
+            saved = time.monotonic()
+            state = State(builder, job, overlay, onion if stills else 0, out_dir)
+            try:
+                for (block, _), done in zip(blocks, _blocks_in_order(state, blocks, jobs), strict=False):
+                    for name, digest in done:
+                        out.record(name, digest, inputs(name))
+                        written.append(name)
+                    if feed is not None:  # the same frames, built again here, in frame order
+                        frames = builder.frames(job.frames[block], job.times[block])
+                        for i, frame in zip(block.tolist(), frames, strict=True):
+                            feed.add(frame, i, float(job.times[i]))
+                    if progress:
+                        progress(int(block.shape[0]))
+                    if time.monotonic() - saved > FLUSH_EVERY:
+                        out.flush()
+                        saved = time.monotonic()
+            except RenderError as err:
+                for name, digest in getattr(err, "done", []):  # the files finished before it failed
+                    out.record(name, digest, inputs(name))
+                raise
+            if feed is not None:
+                series = None
+                if report is not None and "html" in job.animated:
+                    doc = report.model_dump(mode="json", by_alias=True)
+                    series = constraint_series(doc, results or [], job.frames.tolist())
+                feed.close(report, series)
+                feed = None
+                for name in stale:
+                    digest = file_sha256(os.path.join(out_dir, name))
+                    if digest is None:
+                        raise RenderError(f"{os.path.join(out_dir, name)}: cannot be read back")
                     out.record(name, digest, inputs(name))
                     written.append(name)
-                if progress:
-                    progress(int(block.shape[0]))
-                if time.monotonic() - saved > FLUSH_EVERY:
-                    out.flush()
-                    saved = time.monotonic()
-        except RenderError as err:
-            for name, digest in getattr(err, "done", []):  # the files finished before it failed
-                out.record(name, digest, inputs(name))
-            raise
+        finally:
+            if feed is not None:
+                feed.abort()
         for name, data in report_files:
             out.write(name, data, inputs(name))
             written.append(name)

@@ -316,8 +316,9 @@ def test_bad_json_scene_writes_nothing(tmp_path: Path) -> None:
         (["--frames", "20:30"], "'20:30' selects no frame of the scene's range 0:8"),
         (["--frames", "5:3"], "'5:3': empty range, 3 is before 5"),
         (["--frames", "a:b"], "expected A:B, A: or :B with whole frame numbers"),
-        (["--format", "gif"], "'gif': expected svg, png or svg,png"),
-        (["--format", ""], "expected svg, png or svg,png"),
+        (["--format", "png,tiff"], "'tiff': expected a comma list of svg, png, gif, apng, mp4, lottie, html"),
+        (["--format", ""], "expected a comma list of svg, png, gif, apng, mp4, lottie, html"),
+        (["--format", "gif", "--shard", "1/2"], "cannot write gif for one shard: an animation needs every frame"),
         (["--bogus"], "No such option '--bogus'"),
     ],
 )

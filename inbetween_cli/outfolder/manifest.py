@@ -15,6 +15,10 @@ Renders into one folder add to its manifest: the shards of a job rendered one af
 another into one folder (each with its own report file) end with one manifest that
 lists all their files. ``scene_sha256`` is the scene of the latest render.
 
+Files are recorded alike whatever made them: the frames, the review frames
+(``overlay/``, ``onion/``), the reports and the animated files (``animation.gif``,
+``index.html`` ...), which the render writes itself and records once complete.
+
 The folder is held under :class:`~.lock.FolderLock` from opening to closing, so the
 manifest is read, changed and saved by one render at a time.
 """
@@ -39,13 +43,20 @@ def sha256(data: bytes) -> str:
     return hashlib.sha256(data).hexdigest()
 
 
+#: Bytes read at a time when hashing a file (an animation can be large).
+CHUNK = 1 << 20
+
+
 def file_sha256(path: str) -> str | None:
-    """Hex SHA-256 of a file's bytes, or ``None`` when it cannot be read."""
+    """Hex SHA-256 of a file's bytes, read a chunk at a time, or ``None`` when it cannot be read."""
+    digest = hashlib.sha256()
     try:
         with open(path, "rb") as fh:
-            return sha256(fh.read())
+            while chunk := fh.read(CHUNK):
+                digest.update(chunk)
     except OSError:
         return None
+    return digest.hexdigest()
 
 
 @dataclass
