@@ -188,15 +188,29 @@ def side_poly(rig: Rig, where: Where, order: int, lo: float, hi: float) -> TimeP
     return polytime.fit(lambda t: side_values(rig, where, order, x, t), lo, hi, deg)
 
 
-def product(fn: Callable[..., Array], polys: tuple[TimePoly, ...], deg: int) -> Chebyshev:
-    """The scalar polynomial ``fn(*values)`` (of degree ``deg``) on the polys' interval."""
+def product(
+    fn: Callable[..., Array], polys: tuple[TimePoly, ...], deg: int, factor: float = 1.0
+) -> Chebyshev:
+    """The scalar polynomial ``fn(*values)`` (a quadratic form, of degree ``deg``) on the polys' interval.
+
+    Its fit is checked relative to ``(factor · Σ |coefficients|)²``, a bound on the
+    square of the polys' values (``|T_j| ≤ 1``): a squared gap between nearly equal
+    sides is round-off at that scale, not a misfit. ``factor`` covers what ``fn``
+    multiplies the values by (``σ``, a matrix, an offset).
+    """
     lo, hi = polys[0].lo, polys[0].hi
-    return polytime.fit(lambda t: fn(*(p(t) for p in polys)), lo, hi, deg).scalar()
+    size = factor * sum(float(np.abs(p.coef).sum()) for p in polys)
+    return polytime.fit(lambda t: fn(*(p(t) for p in polys)), lo, hi, deg, size * size).scalar()
 
 
 def extrema(p: Chebyshev, lo: float, hi: float) -> list[float]:
     """Where ``p`` is smallest and largest on ``[lo, hi]``."""
     return [polymax.minimize(p, (lo, hi))[1], polymax.maximize(p, (lo, hi))[1]]
+
+
+def _norm(matrix: tuple[tuple[float, ...], ...] | None) -> float:
+    """``Σ |M_ij|`` (0 without a matrix): a bound on how much ``M`` scales a vector."""
+    return float(np.abs(np.array(matrix, dtype=np.float64)).sum()) if matrix is not None else 0.0
 
 
 # --- the kinds: candidate times on one piece [lo, hi] ------------------------------------
@@ -205,12 +219,13 @@ def extrema(p: Chebyshev, lo: float, hi: float) -> list[float]:
 def _point(rig: Rig, part: PointPart, lo: float, hi: float) -> list[float]:
     """``max √q`` is at ``max q``, ``q = |a − (M b + τ)|²``."""
     offset = np.array(part.offset) if part.offset is not None else 0.0
+    factor = 1.0 + _norm(part.matrix) + float(np.abs(offset).sum())
 
     def gap2(a: Array, b: Array) -> Array:
         return np.sum((a - mapped(part.matrix, b) - offset) ** 2, axis=1)
 
     a, b = side_poly(rig, part.a, 0, lo, hi), side_poly(rig, part.b, 0, lo, hi)
-    return [polymax.maximize(product(gap2, (a, b), 2 * max(a.degree, b.degree)), (lo, hi))[1]]
+    return [polymax.maximize(product(gap2, (a, b), 2 * max(a.degree, b.degree), factor), (lo, hi))[1]]
 
 
 def _distance(rig: Rig, part: DistancePart, lo: float, hi: float) -> list[float]:
@@ -227,7 +242,8 @@ def _area(rig: Rig, part: AreaPart, lo: float, hi: float) -> list[float]:
     """``| |A| − A₀ |`` is largest where ``A`` is smallest or largest, or where it is 0."""
     basis = rig.curves[part.curve].basis
     x, deg = cv_poly(rig, part.curve, lo, hi)
-    area = polytime.fit(lambda t: shapes.signed_area(basis, x(t)), lo, hi, 2 * deg).scalar()
+    size = float(np.abs(x.coef).sum())
+    area = polytime.fit(lambda t: shapes.signed_area(basis, x(t)), lo, hi, 2 * deg, size * size).scalar()
     return extrema(area, lo, hi) + [float(r) for r in polymax.real_roots(area, (lo, hi))[:1]]
 
 
@@ -245,9 +261,12 @@ def _derivative(
         return sigma * mapped(part.matrix, b)
 
     a, b = side_poly(rig, part.a, k, lo, hi), side_poly(rig, part.b, k, lo, hi)
-    g = product(lambda ea, eb: np.sum((ea - scaled(eb)) ** 2, axis=1), (a, b), 2 * max(a.degree, b.degree))
+    factor = 1.0 + abs(sigma) * (1.0 + _norm(part.matrix))
+    g = product(
+        lambda ea, eb: np.sum((ea - scaled(eb)) ** 2, axis=1), (a, b), 2 * max(a.degree, b.degree), factor
+    )
     na = product(lambda ea: np.sum(ea**2, axis=1), (a,), 2 * a.degree)
-    nb = product(lambda eb: np.sum(scaled(eb) ** 2, axis=1), (b,), 2 * b.degree)
+    nb = product(lambda eb: np.sum(scaled(eb) ** 2, axis=1), (b,), 2 * b.degree, factor)
     fl = Chebyshev([floor * floor], domain=[lo, hi])
     cuts = np.concatenate([polymax.real_roots(u - v, (lo, hi)) for u, v in ((na, nb), (na, fl), (nb, fl))])
     out = [float(c) for c in cuts]

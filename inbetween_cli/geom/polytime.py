@@ -126,7 +126,7 @@ def nodes(count: int, lo: float, hi: float) -> Array:
     return lo + (x + 1.0) * (hi - lo) / 2.0
 
 
-def fit(values: Callable[[Array], Array], lo: float, hi: float, deg: int) -> TimePoly:
+def fit(values: Callable[[Array], Array], lo: float, hi: float, deg: int, scale: float = 0.0) -> TimePoly:
     """The polynomial of degree ``deg`` through ``values`` at Chebyshev points of ``[lo, hi]``.
 
     Parameters
@@ -137,12 +137,15 @@ def fit(values: Callable[[Array], Array], lo: float, hi: float, deg: int) -> Tim
         ``lo < hi``.
     deg : int
         The exact degree of ``values`` on ``[lo, hi]``, as the caller knows it.
+    scale : float, optional
+        Magnitude the misfit is relative to, when larger than the values' own: a
+        squared gap of two nearly equal sides is round-off of the sides' size.
 
     Raises
     ------
     PolyFitError
         ``values`` differs from the fit at :data:`CHECK_POINTS` times of ``[lo, hi]``
-        by more than :data:`FIT_TOLERANCE` relative to its largest magnitude.
+        by more than :data:`FIT_TOLERANCE` relative to its largest magnitude (or ``scale``).
 
     Notes
     -----
@@ -160,7 +163,7 @@ def fit(values: Callable[[Array], Array], lo: float, hi: float, deg: int) -> Tim
     poly = TimePoly(float(lo), float(hi), coef)
     check = lo + (hi - lo) * (np.arange(CHECK_POINTS) + 0.5) / CHECK_POINTS
     want = np.asarray(values(check), dtype=np.float64)
-    scale = max(float(np.abs(want).max(initial=0.0)), float(np.abs(v).max(initial=0.0)), 1e-300)
+    scale = max(float(np.abs(want).max(initial=0.0)), float(np.abs(v).max(initial=0.0)), scale, 1e-300)
     miss = float(np.abs(poly(check) - want).max(initial=0.0))
     if not miss <= FIT_TOLERANCE * scale:
         raise PolyFitError(
