@@ -208,10 +208,26 @@ def test_detection_memory_is_per_block(monkeypatch: pytest.MonkeyPatch) -> None:
 # --- start-up ----------------------------------------------------------------------------------
 
 
-HEAVY = ("numpy", "pydantic", "PIL", "svgwrite", "aggdraw", "isal", "yaml")
+HEAVY = (
+    "numpy",
+    "pydantic",
+    "PIL",
+    "svgwrite",
+    "aggdraw",
+    "isal",
+    "zlib_ng",
+    "yaml",
+    "svgelements",
+    "defusedxml",
+    "imageio_ffmpeg",
+    "trimesh",
+)
+COMMANDS = ["render", "validate", "snap", "import", "sheet", "sweep", "schema"]
 
 
-@pytest.mark.parametrize("argv", [["--help"], ["render", "--help"], ["report", "merge", "--help"]])
+@pytest.mark.parametrize(
+    "argv", [["--help"], *([name, "--help"] for name in COMMANDS), ["report", "merge", "--help"]]
+)
 def test_help_imports_no_heavy_library(argv: list[str]) -> None:
     code = (
         "import sys\n"
