@@ -114,21 +114,27 @@ def _exit_code(report: Any, strict: bool) -> int:
 
 
 def _table(report: Any) -> list[str]:
-    """Compact verdict table, one line per constraint, a reason under each failure."""
-    from .report import first_failure, summary_line
+    """Compact verdict table: a line per constraint; under a failure, each failing criterion and its fix."""
+    from .report import failures, summary_line, verdict_text, where_text
 
     lines = [f"{report.scene}: {summary_line(report.summary)}"]
     width = max((len(c.name) for c in report.constraints), default=0)
     for c in report.constraints:
         lines.append(
-            f"  {c.verdict:<15} {c.name:<{width}}  {c.kind:<14} max {c.max_residual:.3g} {c.unit}"
-            f" at frame {c.worst_frame} (tolerance {c.tolerance:.3g})"
+            f"  {c.verdict:<15} {c.name:<{width}}  {c.kind:<14} {where_text(c)} (tolerance {c.tolerance:.3g} {c.unit})"
+            + "".join(f"; {p.note}" for p in c.parts if p.label == c.headline and p.note)
         )
+        shown = verdict_text(c.verdict, c.visible, c.max_residual, c.unit, report.canvas)
+        if shown != c.verdict:
+            lines.append(f"      {shown}")
         if c.verdict != "guaranteed":
             for p in c.parts:
-                why = first_failure(p)
-                if why and p.verdict != "guaranteed":
-                    lines.append(f"      {p.label}: {why}")
+                if p.verdict == "guaranteed":
+                    continue
+                for name, reason, fix in failures(p):
+                    lines.append(f"      {p.label}: {name}: {reason}")
+                    if fix:
+                        lines.append(f"        fix: {fix}")
     return lines
 
 

@@ -238,6 +238,7 @@ def check(
         shard,
         fps=scene.timing.fps,
         scene_sha256=scene_hash(scene),
+        canvas=(scene.canvas.width, scene.canvas.height),
     )
     return Checked(results, report)
 

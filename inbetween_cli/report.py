@@ -6,12 +6,17 @@ Built from :class:`~.constraints.check.ConstraintResult` objects; no I/O here.
 from __future__ import annotations
 
 import json
+import math
+from collections.abc import Sequence
 from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
 from .constraints.check import ConstraintResult, PartResult
-from .constraints.verdict import CRITERIA, Verdict, combine, decide, worst
+from .constraints.verdict import CRITERIA, Verdict, combine, decide, headline
+
+#: A px residual below this is not visible in a PNG frame (a quarter pixel).
+VISIBLE_PX = 0.25
 
 
 class _Out(BaseModel):
@@ -23,6 +28,7 @@ class CriterionReport(_Out):
 
     ok: bool
     reason: str
+    fix: str | None = Field(None, description="What to do about it, when it fails (else null).")
 
 
 class KeyReport(_Out):
@@ -30,6 +36,13 @@ class KeyReport(_Out):
 
     t: float
     residual: float
+
+
+class Series(_Out):
+    """A part's residual on every output frame measured, in the part's unit."""
+
+    frames: list[int]
+    residual: list[float]
 
 
 class PartReport(_Out):
@@ -40,11 +53,22 @@ class PartReport(_Out):
     verdict: Verdict
     criteria: dict[str, CriterionReport] = Field(description="linear, keys, conformity, unique.")
     max_residual: float = Field(description="Largest residual over frames and samples.")
-    worst_frame: int
-    worst_t: float = Field(description="Time of the largest residual (a frame or a sample).")
+    worst_frame: int = Field(
+        description="The output frame with the largest residual (the earliest among equals)."
+    )
+    frame_residual: float = Field(description="The residual at worst_frame.")
+    worst_t: float = Field(description="Time of the largest residual (a frame's drawing or a sample).")
+    worst_between: KeyReport | None = Field(
+        description="The largest residual and its time when that is a sample between frames, else null."
+    )
     worst_key: KeyReport
     tolerance: float
-    unit: str
+    unit: str = Field(description="px, degrees, % of A₀ or relative.")
+    note: str | None = Field(None, description="What the figure needs besides its unit (an area's A₀).")
+    visible: bool | None = Field(
+        None, description="px parts: whether the largest residual is a quarter pixel or more; else null."
+    )
+    series: Series
 
 
 class ConstraintReport(_Out):
@@ -53,11 +77,18 @@ class ConstraintReport(_Out):
     name: str
     kind: str
     verdict: Verdict
+    headline: str = Field(
+        description="The part the figures are from: the worst in an animator's unit (px, degrees, % of A₀), "
+        "else the worst."
+    )
     max_residual: float
     worst_frame: int
+    frame_residual: float
     worst_t: float
+    worst_between: KeyReport | None
     tolerance: float
     unit: str
+    visible: bool | None = Field(None, description="The headline part's visible.")
     parts: list[PartReport]
 
 
@@ -86,6 +117,7 @@ class Report(_Out):
         "however its path is spelled; `report merge` refuses shards whose hashes differ.",
     )
     frames: tuple[int, int] = Field(description="First and last frame measured.")
+    canvas: tuple[int, int] | None = Field(None, description="Canvas width and height, in px.")
     fps: float = Field(gt=0, description="Frames per second of the scene (timing.fps).")
     samples: int = Field(description="Extra times measured between consecutive drawings.")
     shard: str | None = Field(
@@ -97,20 +129,75 @@ class Report(_Out):
     constraints: list[ConstraintReport]
 
 
+def clean(x: float) -> float:
+    """A measured number without its arithmetic noise: 12 significant digits (``0.0008``)."""
+    return float(f"{x:.12g}") if math.isfinite(x) else x
+
+
+def _visible(unit: str, residual: float) -> bool | None:
+    return residual >= VISIBLE_PX if unit == "px" else None
+
+
+def _worst_frame(series: Series) -> tuple[int, float]:
+    """The earliest frame with the largest residual (NaN the largest), and that residual."""
+    best = -1
+    for i, r in enumerate(series.residual):
+        if best < 0 or (
+            not math.isnan(series.residual[best]) and (r > series.residual[best] or math.isnan(r))
+        ):
+            best = i
+    return (series.frames[best], series.residual[best]) if best >= 0 else (0, 0.0)
+
+
 def part_report(p: PartResult) -> PartReport:
     """Report of one part."""
+    frames = [] if p.frame_numbers is None else [int(f) for f in p.frame_numbers]
+    series = Series(frames=frames, residual=[clean(float(r)) for r in p.frame_residuals][: len(frames)])
+    worst_frame, frame_residual = _worst_frame(series) if frames else (p.worst_frame, clean(p.frame_residual))
+    max_residual = clean(p.max_residual)
     return PartReport(
         label=p.label,
         kind=p.kind,
-        verdict=p.verdict,
-        criteria={k: CriterionReport(ok=p.criteria[k].ok, reason=p.criteria[k].reason) for k in CRITERIA},
-        max_residual=p.max_residual,
-        worst_frame=p.worst_frame,
+        verdict=p.verdict,  # type: ignore[arg-type]
+        criteria={
+            k: CriterionReport(ok=p.criteria[k].ok, reason=p.criteria[k].reason, fix=p.criteria[k].fix)
+            for k in CRITERIA
+        },
+        max_residual=max_residual,
+        worst_frame=worst_frame,
+        frame_residual=frame_residual,
         worst_t=p.worst_t,
-        worst_key=KeyReport(t=p.worst_key_t, residual=p.worst_key_residual),
-        tolerance=p.tolerance,
+        worst_between=None if p.between_t is None else KeyReport(t=p.between_t, residual=max_residual),
+        worst_key=KeyReport(t=p.worst_key_t, residual=clean(p.worst_key_residual)),
+        tolerance=clean(p.tolerance),
         unit=p.unit,
+        note=p.note or None,
+        visible=_visible(p.unit, max_residual),
+        series=series,
     )
+
+
+def constraint_report(
+    base: ConstraintReport | None, parts: list[PartReport], **fields: object
+) -> ConstraintReport:
+    """A constraint's report: its verdict from its parts, its figures from the headline part."""
+    top = headline(parts)
+    values = {
+        "verdict": combine(q.verdict for q in parts),
+        "headline": top.label,
+        "max_residual": top.max_residual,
+        "worst_frame": top.worst_frame,
+        "frame_residual": top.frame_residual,
+        "worst_t": top.worst_t,
+        "worst_between": top.worst_between,
+        "tolerance": top.tolerance,
+        "unit": top.unit,
+        "visible": top.visible,
+        "parts": parts,
+    }
+    if base is not None:
+        return base.model_copy(update=values)
+    return ConstraintReport(**fields, **values)  # type: ignore[arg-type]
 
 
 def summarize(verdicts: list[str]) -> Summary:
@@ -133,28 +220,17 @@ def build_report(
     *,
     fps: float,
     scene_sha256: str,
+    canvas: tuple[int, int] | None = None,
 ) -> Report:
     """The report of a checked scene (``shard`` is ``"K/N"`` for one shard's part)."""
-    constraints = []
-    for r in results:
-        worst = r.worst
-        constraints.append(
-            ConstraintReport(
-                name=r.name,
-                kind=r.kind,
-                verdict=r.verdict,
-                max_residual=worst.max_residual,
-                worst_frame=worst.worst_frame,
-                worst_t=worst.worst_t,
-                tolerance=worst.tolerance,
-                unit=worst.unit,
-                parts=[part_report(p) for p in r.parts],
-            )
-        )
+    constraints = [
+        constraint_report(None, [part_report(p) for p in r.parts], name=r.name, kind=r.kind) for r in results
+    ]
     return Report(
         scene=scene,
         scene_sha256=scene_sha256,
         frames=frames,
+        canvas=canvas,
         fps=fps,
         samples=samples,
         shard=shard,
@@ -187,8 +263,54 @@ def first_failure(p: PartReport) -> str | None:
     return None
 
 
+def failures(p: PartReport) -> list[tuple[str, str, str | None]]:
+    """Every failing criterion: ``(name, reason, fix)``, in :data:`CRITERIA` order."""
+    return [(n, p.criteria[n].reason, p.criteria[n].fix) for n in CRITERIA if not p.criteria[n].ok]
+
+
+def verdict_text(
+    verdict: str, visible: bool | None, residual: float, unit: str, canvas: Sequence[int] | None
+) -> str:
+    """``violated``, or ``violated, not visible at 640×480: 0.03 px`` under a quarter pixel."""
+    if verdict == "violated" and visible is False and canvas is not None:
+        return f"violated, not visible at {canvas[0]}×{canvas[1]}: {_g(residual)} {unit}"
+    return verdict
+
+
+def frame_ranges(series: Series, tolerance: float, unit: str) -> list[str]:
+    """Runs of consecutive frames over tolerance: ``frames 9–18, worst 14: 19.4 px``."""
+    runs: list[list[int]] = []
+    for i, (f, r) in enumerate(zip(series.frames, series.residual, strict=True)):
+        if not r <= tolerance:
+            if runs and series.frames[runs[-1][-1]] == f - 1:
+                runs[-1].append(i)
+            else:
+                runs.append([i])
+    out = []
+    for run in runs:
+        top = run[0]
+        for i in run:
+            if series.residual[i] > series.residual[top]:
+                top = i
+        lo, hi = series.frames[run[0]], series.frames[run[-1]]
+        shown = f"{_g(series.residual[top])} {unit}"
+        if lo == hi:
+            out.append(f"frame {lo}: {shown}")
+        else:
+            out.append(f"frames {lo}–{hi}, worst {series.frames[top]}: {shown}")
+    return out
+
+
+def where_text(p: PartReport | ConstraintReport) -> str:
+    """``19.4 px at frame 14``, and ``, 19.5 px between frames at t=13.75`` when a sample is worse."""
+    text = f"{_g(p.frame_residual)} {p.unit} at frame {p.worst_frame}"
+    if p.worst_between is not None:
+        text += f", worst between frames: {_g(p.worst_between.residual)} {p.unit} at t={p.worst_between.t:g}"
+    return text
+
+
 def to_markdown(report: Report) -> str:
-    """``report.md``: a summary table, then every constraint with its parts and criteria."""
+    """``report.md``: a summary table, then every constraint with its parts, criteria and fixes."""
     lines = [
         f"# Constraint report: {report.scene}",
         "",
@@ -205,20 +327,29 @@ def to_markdown(report: Report) -> str:
             "|---|---|---|---|---|---|",
         ]
         for c in report.constraints:
+            shown = verdict_text(c.verdict, c.visible, c.max_residual, c.unit, report.canvas)
             lines.append(
-                f"| {c.name} | {c.kind} | {c.verdict} | {_g(c.max_residual)} {c.unit} | {c.worst_frame} | {_g(c.tolerance)} |"
+                f"| {c.name} | {c.kind} | {shown} | {_g(c.max_residual)} {c.unit} | {c.worst_frame} | {_g(c.tolerance)} {c.unit} |"
             )
         lines.append("")
     for c in report.constraints:
-        lines += [f"## {c.name} ({c.kind}): {c.verdict}", ""]
+        shown = verdict_text(c.verdict, c.visible, c.max_residual, c.unit, report.canvas)
+        lines += [f"## {c.name} ({c.kind}): {shown}", ""]
         for p in c.parts:
+            note = f"; {p.note}" if p.note else ""
             lines.append(
-                f"- **{p.label}**: {p.verdict}; max {_g(p.max_residual)} {p.unit} at frame {p.worst_frame} "
-                f"(t={p.worst_t:g}); worst key t={p.worst_key.t:g}: {_g(p.worst_key.residual)}; tolerance {_g(p.tolerance)}"
+                f"- **{p.label}**: {verdict_text(p.verdict, p.visible, p.max_residual, p.unit, report.canvas)}; "
+                f"{where_text(p)}; "
+                f"worst key t={p.worst_key.t:g}: {_g(p.worst_key.residual)}; tolerance {_g(p.tolerance)} {p.unit}{note}"
             )
+            over = frame_ranges(p.series, p.tolerance, p.unit)
+            if over:
+                lines.append(f"  - over tolerance: {'; '.join(over)}")
             for name in CRITERIA:
                 crit = p.criteria[name]
                 lines.append(f"  - {'pass' if crit.ok else 'FAIL'} {name}: {crit.reason}")
+                if crit.fix and not crit.ok:
+                    lines.append(f"    - fix: {crit.fix}")
         lines.append("")
     return "\n".join(lines).rstrip() + "\n"
 
@@ -322,33 +453,30 @@ def merge(reports: list[Report]) -> Report:
         for pi, p in enumerate(c.parts):
             candidates = [r.constraints[ci].parts[pi] for r in ordered]
             best = max(candidates, key=lambda q: (q.max_residual, -q.worst_t))
+            series = Series(
+                frames=[f for q in candidates for f in q.series.frames],
+                residual=[v for q in candidates for v in q.series.residual],
+            )
+            worst_frame, frame_residual = _worst_frame(series) if series.frames else (best.worst_frame, 0.0)
             merged = p.model_copy(
                 update={
                     "max_residual": best.max_residual,
-                    "worst_frame": best.worst_frame,
+                    "worst_frame": worst_frame,
+                    "frame_residual": frame_residual,
                     "worst_t": best.worst_t,
+                    "worst_between": best.worst_between,
+                    "visible": best.visible,
+                    "series": series,
                 }
             )
             verdict = decide(merged.criteria, merged.max_residual, merged.tolerance)
             parts.append(merged.model_copy(update={"verdict": verdict}))
-        bad = worst(parts)
-        constraints.append(
-            c.model_copy(
-                update={
-                    "verdict": combine(q.verdict for q in parts),
-                    "max_residual": bad.max_residual,
-                    "worst_frame": bad.worst_frame,
-                    "worst_t": bad.worst_t,
-                    "tolerance": bad.tolerance,
-                    "unit": bad.unit,
-                    "parts": parts,
-                }
-            )
-        )
+        constraints.append(constraint_report(c, parts))
     return Report(
         scene=first.scene,
         scene_sha256=first.scene_sha256,
         frames=(ordered[0].frames[0], ordered[-1].frames[1]),
+        canvas=first.canvas,
         fps=first.fps,
         samples=first.samples,
         summary=summarize([c.verdict for c in constraints]),

@@ -14,93 +14,68 @@ Farther from it, snap only makes the value hold in each key, keeping each key's 
 direction and length.
 
 The new text is the input with only the numbers that moved replaced in place, so
-comments, order and style are kept.
+comments, order and style are kept; each is the shortest decimal within a
+ten-thousandth of the point tolerance (:mod:`.constraints.snapping`), so snapping a
+snapped scene moves nothing. The solving is :func:`~.constraints.snapping.snap_rig`.
 """
 
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from .constraints.check import Checker
-from .constraints.kinds import PairPart
-from .constraints.parts import expand
-from .geom.linmap import min_norm_correction
+from .constraints.parts import expand, point_tolerance
+from .constraints.snapping import EXACT_FRACTION, QUANTUM_FRACTIONS, Move, shortest, snap_rig, snappable
 from .scene.model import Scene
 from .scene.source import Source
 from .timeline import Rig, compile_scene, drawing_times, frame_numbers
 
-
-@dataclass(frozen=True)
-class Move:
-    """CVs of one key that moved."""
-
-    curve: str
-    t: float
-    cvs: int
-    largest: float
-    parts: int
+__all__ = ["Move", "rewrite", "shortest", "snap_keys"]
 
 
-def _order(scene: Scene, parts: list[PairPart[Any]]) -> list[str]:
-    """Curves in dependency order: a ``b`` side before the ``a`` sides that follow it."""
-    deps: dict[str, set[str]] = {name: set() for name in scene.curves}
-    for p in parts:
-        if p.a.curve != p.b.curve:
-            deps[p.a.curve].add(p.b.curve)
-    done: list[str] = []
-    visiting: set[str] = set()
-
-    def visit(name: str) -> None:
-        if name in done or name in visiting:
-            return  # a cycle: keep scene order
-        visiting.add(name)
-        for d in sorted(deps[name], key=list(scene.curves).index):
-            visit(d)
-        visiting.discard(name)
-        done.append(name)
-
-    for name in scene.curves:
-        visit(name)
-    return done
-
-
-def snap_keys(scene: Scene) -> tuple[dict[str, np.ndarray], list[Move]]:
-    """Snapped keys of every curve: ``{name: (K, n, dim)}``, and what moved."""
-    rig = compile_scene(scene)
+def _checker(rig: Rig, scene: Scene) -> Checker:
     frames = frame_numbers(scene.timing)
-    checker = Checker(rig, frames, drawing_times(scene.timing, frames), samples=0)
-    # the kinds that snap (point, derivative, angle, distance) are between two points;
-    # area, inside and outside have no a side
-    parts = [p for spec in expand(scene) for p in spec.parts if isinstance(p, PairPart) and p.snappable(rig)]
-    plans = {id(p): p.prepare_snap(checker, p.params(checker)) for p in parts}
-    keys = {name: c.keys.copy() for name, c in rig.curves.items()}
-    # the rig of the keys being snapped: its curves hold the arrays updated below, so a
-    # curve snapped earlier is seen by the curves that depend on it
-    current = Rig({name: dataclasses.replace(c, keys=keys[name]) for name, c in rig.curves.items()})
-    moves: list[Move] = []
-    for name in _order(scene, parts):
-        mine = [p for p in parts if p.a.curve == name]
-        if not mine:
-            continue
-        curve = rig.curves[name]
-        for k, t in enumerate(curve.track.times):
-            rows, targets = [], []
-            for p in mine:
-                row, target = p.snap_target(plans[id(p)], current, t)
-                rows.append(row)
-                targets.append(target)
-            x = keys[name][k]
-            delta = min_norm_correction(np.array(rows), x, np.array(targets))
-            delta[np.abs(delta) < 1e-12 * max(1.0, float(np.abs(x).max()))] = 0.0
-            if np.any(delta):
-                keys[name][k] = x + delta  # in place: ``current`` sees it
-                norms = np.linalg.norm(delta, axis=1)
-                moves.append(Move(name, t, int(np.count_nonzero(norms)), float(norms.max()), len(mine)))
-    return keys, moves
+    return Checker(rig, frames, drawing_times(scene.timing, frames), samples=0)
+
+
+def _key_residuals(rig: Rig, scene: Scene, parts: list[Any]) -> list[float]:
+    """Each part's largest residual at its keys, in ``rig``."""
+    ev = _checker(rig, scene)
+    return [float(np.max(p.residual(ev, ev.key_index(p.curves), p.params(ev)))) for p in parts]
+
+
+def snap_keys(scene: Scene, shorten: bool = True) -> tuple[dict[str, np.ndarray], list[Move]]:
+    """Snapped keys of every curve: ``{name: (K, n, dim)}``, and what moved.
+
+    With ``shorten``, new CVs are the shortest decimals within a fraction of the point
+    tolerance (:func:`~.constraints.snapping.shortest`): the coarsest of
+    ``QUANTUM_FRACTIONS`` that leaves every snapped part's keys within ``EXACT_FRACTION``
+    of its tolerance (or as exact as unrounded snapping gets them), else exact floats.
+    A key already within the rounding of its snapped CVs does not move.
+    """
+    rig = compile_scene(scene)
+    checker = _checker(rig, scene)
+    parts = snappable(checker, [p for spec in expand(scene) for p in spec.parts])
+    params = {id(p): p.params(checker) for p in parts}
+    exact = snap_rig(checker, parts, params)
+    if not shorten or not exact[1]:
+        return exact
+
+    def rig_of(keys: dict[str, np.ndarray]) -> Rig:
+        return Rig({n: dataclasses.replace(c, keys=keys[n]) for n, c in rig.curves.items()})
+
+    before = _key_residuals(rig_of(exact[0]), scene, parts)
+    for fraction in QUANTUM_FRACTIONS:
+        short = snap_rig(checker, parts, params, point_tolerance(scene) * fraction)
+        after = _key_residuals(rig_of(short[0]), scene, parts)
+        if all(
+            b <= max(a, EXACT_FRACTION * p.tolerance) for a, b, p in zip(before, after, parts, strict=True)
+        ):
+            return short
+    return exact
 
 
 def rewrite(text: str, source: Source, scene: Scene, keys: dict[str, np.ndarray]) -> str:

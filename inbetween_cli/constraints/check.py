@@ -10,13 +10,13 @@ constraint's verdict is the worst of its parts'.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from . import criteria
+from . import criteria, snapping, words
 from .criteria import Criterion
 from .detect import DETECT_BLOCK, detect
 from .evaluate import Evaluator, sample_times
@@ -46,7 +46,12 @@ class PartResult:
     """Checker and detection outcome of one primitive part.
 
     ``frame_residuals`` (F,) and ``positions`` (F, 2) or ``None`` are per output frame,
-    for the overlay.
+    for the overlay; ``frame_numbers`` (F,) are those frames. ``worst_frame`` is the
+    output frame with the largest residual (the earliest among equals) and
+    ``frame_residual`` its residual; ``max_residual`` at ``worst_t`` is the largest over
+    frames and the samples between them, and ``between_t`` is ``worst_t`` when that is
+    a sample between frames (else ``None``). ``note`` is what the headline needs
+    besides the number (an area's ``A₀``).
     """
 
     label: str
@@ -62,6 +67,10 @@ class PartResult:
     worst_key_residual: float
     frame_residuals: Array
     positions: Array | None
+    frame_residual: float = 0.0
+    between_t: float | None = None
+    frame_numbers: NDArray[np.int64] | None = None
+    note: str = ""
 
 
 @dataclass(frozen=True)
@@ -112,18 +121,25 @@ class Checker(Evaluator):
         judged = [self.judge(p) for p in parts]
         self.tracks.clear()  # the criteria are decided; detection does not need the weights
         detected = detect(self, parts, [j.params for j in judged])
+        fixes = self.snap_fixes(parts, judged)
         results: list[PartResult] = []
-        for part, j, d in zip(parts, judged, detected, strict=True):
+        drawn = set(self.frame_times.tolist())
+        for part, j, d, crits in zip(parts, judged, detected, fixes, strict=True):
             max_res, worst_t, worst_frame = 0.0, j.key_t, int(self.frames[0]) if self.n_frames else 0
+            frame_res, between = 0.0, None
             if d.at >= 0:
                 max_res, worst_t = d.top, float(self.detect[d.at])
-                worst_frame = self.frame_showing(worst_t)
+                if worst_t not in drawn:
+                    between = worst_t
+            if self.n_frames:
+                i = int(np.argmax(d.frame_residuals))  # the earliest among equals (or the first NaN)
+                worst_frame, frame_res = int(self.frames[i]), float(d.frame_residuals[i])
             results.append(
                 PartResult(
                     part.label,
                     part.kind,
-                    decide(j.criteria, max_res, part.tolerance),
-                    j.criteria,
+                    decide(crits, max_res, part.tolerance),
+                    crits,
                     part.tolerance,
                     part.unit,
                     max_res,
@@ -133,6 +149,10 @@ class Checker(Evaluator):
                     j.key_residual,
                     d.frame_residuals,
                     d.positions if d.at >= 0 else None,
+                    frame_res,
+                    between,
+                    self.frames,
+                    part.note(j.params),
                 )
             )
         out, k = [], 0
@@ -142,6 +162,34 @@ class Checker(Evaluator):
             out.append(
                 ConstraintResult(spec.index, spec.name, spec.kind, combine(m.verdict for m in mine), mine)
             )
+        return out
+
+    def snap_fixes(self, parts: list[Part[Any]], judged: list[Judged]) -> list[dict[str, Criterion]]:
+        """Each part's criteria, with a failing ``keys`` criterion's fix saying what snap moves.
+
+        Snap (:mod:`.snapping`) runs once, on every snappable part, only when a part
+        fails at a key; the fix names the CVs it moves on the part's ``a`` curve at the
+        failing key (or the largest move on that curve).
+        """
+        failing = [i for i, j in enumerate(judged) if not j.criteria["keys"].ok]
+        if not failing:
+            return [j.criteria for j in judged]
+        movable = snapping.snappable(self, parts)
+        params = {id(p): j.params for p, j in zip(parts, judged, strict=True)}
+        _, moves = snapping.snap_rig(self, movable, {id(p): params[id(p)] for p in movable})
+        out = [j.criteria for j in judged]
+        for i in failing:
+            part, j = parts[i], judged[i]
+            if not any(p is part for p in movable):
+                continue
+            curve = part.a.curve  # type: ignore[attr-defined]  # snappable parts are pair parts
+            mine = [m for m in moves if m.curve == curve]
+            at = [m for m in mine if m.t == j.key_t] or sorted(mine, key=lambda m: -m.largest)[:1]
+            if at:
+                m = at[0]
+                fix = words.fix_snap(curve, m.indices, m.largest, m.t)
+                keys = replace(j.criteria["keys"], fix=fix)
+                out[i] = {**j.criteria, "keys": keys}
         return out
 
     def check(self, spec: ConstraintSpec) -> ConstraintResult:

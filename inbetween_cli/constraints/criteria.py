@@ -43,17 +43,21 @@ MAX_CONDITION = 1e10
 
 @dataclass(frozen=True)
 class Criterion:
-    """One criterion's outcome and a reason a user can act on."""
+    """One criterion's outcome, a reason a user can act on and, when it fails, what to do.
+
+    ``fix`` is ``None`` when the criterion holds.
+    """
 
     ok: bool
     reason: str
+    fix: str | None = None
 
 
 def linear(ev: Evaluator, part: Part[Any], params: Any) -> Criterion:
     """Criterion 1: a moving parameter is no fixed map; else the kind decides."""
     if part.moving:
         where = next(w for w, _ in part.sides if w.moving is not None)
-        return Criterion(False, words.moving_parameter(where.curve, where.text))
+        return Criterion(False, words.moving_parameter(where.curve, where.text), words.FIX_MOVING)
     return part.linear(ev, params)
 
 
@@ -71,7 +75,10 @@ def affine(ev: Evaluator, part: Part[Any], text: str) -> Criterion:
             worst, name = dev, n
     if worst <= CONFORMITY_EPS:
         return Criterion(True, words.weights_sum(text, worst))
-    return Criterion(False, words.weights_do_not_sum(text, name, worst))
+    track = ev.rig.curves[name].track
+    return Criterion(
+        False, words.weights_do_not_sum(text, name, worst), words.fix_weights(name, track.method)
+    )
 
 
 def keys(ev: Evaluator, part: Part[Any], params: Any) -> tuple[Criterion, float, float]:
@@ -84,7 +91,9 @@ def keys(ev: Evaluator, part: Part[Any], params: Any) -> tuple[Criterion, float,
         c = Criterion(True, words.keys_hold(part.curves, t_key, key_res[kw], part.unit))
     else:
         note = part.key_note(ev, idx[kw : kw + 1], params)
-        c = Criterion(False, words.keys_fail(t_key, key_res[kw], part.unit, part.tolerance) + note)
+        reason = words.keys_fail(t_key, key_res[kw], part.unit, part.tolerance) + note
+        # the fix names what `inbetween snap` moves; the checker fills it in (check.py)
+        c = Criterion(False, reason, words.fix_keys_unsnappable(part.curves, t_key, part.kind))
     return c, t_key, float(key_res[kw])
 
 
@@ -107,7 +116,10 @@ def conformity(ev: Evaluator, part: Part[Any]) -> Criterion:
         for n in moving:
             dev = float(np.max(np.abs(ev.tracks.weights(ev.rig.curves[n].track).sum(axis=1) - 1.0)))
             if dev > CONFORMITY_EPS:
-                return Criterion(False, words.static_but_unsummed(static[0], n, dev))
+                track = ev.rig.curves[n].track
+                return Criterion(
+                    False, words.static_but_unsummed(static[0], n, dev), words.fix_weights(n, track.method)
+                )
         note = words.static_note(static, moving)
         if len(moving) == 1:
             return Criterion(True, words.static_conformal(note))
@@ -123,13 +135,15 @@ def conformity(ev: Evaluator, part: Part[Any]) -> Criterion:
     diff = max(float(np.max(np.abs(e - expanded[0]))) for e in expanded[1:])
     sup = _support_text(ev, part)
     if diff <= CONFORMITY_EPS:
-        return Criterion(True, words.same_weights(names, sup, note))
-    reasons = []
+        sources = {n: ev.rig.timing_source(n) for n in names}  # timing_of: equal by construction
+        return Criterion(True, words.same_weights(names, sup, note, sources))
+    reasons, fixes = [], []
     for other in names[1:]:
-        reasons += words.track_differences(
-            names[0], ev.rig.curves[names[0]].track, other, ev.rig.curves[other].track
-        )
-    return Criterion(False, words.different_weights(reasons, diff, sup))
+        ta, tb = ev.rig.curves[names[0]].track, ev.rig.curves[other].track
+        reasons += words.track_differences(names[0], ta, other, tb)
+        fixes += words.conformity_fixes(names[0], ta, other, tb, ev.tracks.superposition_error)
+    fix = "; ".join(fixes) or words.FIX_SAME_TRACK
+    return Criterion(False, words.different_weights(reasons, diff, sup), fix)
 
 
 def _support_text(ev: Evaluator, part: Part[Any]) -> str:
@@ -150,10 +164,16 @@ def linearity(ev: Evaluator, name: str) -> Criterion:
     track = ev.rig.curves[name].track
     error = ev.tracks.superposition_error(track)  # computed once per track
     if not np.isfinite(error) or error > LINEARITY_EPS:
-        return Criterion(False, words.not_superposable(name, track.method, error))
+        return Criterion(
+            False, words.not_superposable(name, track.method, error), words.fix_nonlinear(track.method)
+        )
     cond = trajectory.condition_number(track)
     if cond > MAX_CONDITION:
-        return Criterion(False, words.ill_conditioned(name, track.method, cond, MAX_CONDITION))
+        return Criterion(
+            False,
+            words.ill_conditioned(name, track.method, cond, MAX_CONDITION),
+            words.fix_ill_conditioned(name),
+        )
     shown = cond if track.method == "natural" else None
     return Criterion(True, words.linear_and_unique(name, track.method, error, shown))
 

@@ -49,7 +49,8 @@ def point_tolerance(scene: Scene) -> float:
     """Scene-level point tolerance: ``tolerance:`` or 1e-6 × the canvas diagonal."""
     if scene.tolerance is not None:
         return float(scene.tolerance)
-    return POINT_TOLERANCE_FRACTION * sqrt(scene.canvas.width**2 + scene.canvas.height**2)
+    # the product's rounding noise (0.0007999999999999999 for 800 px) is dropped: 12 digits
+    return float(f"{POINT_TOLERANCE_FRACTION * sqrt(scene.canvas.width**2 + scene.canvas.height**2):.12g}")
 
 
 class Builder:

@@ -93,3 +93,28 @@ def severity(part: Measured) -> tuple[int, float]:
 def worst(parts: Iterable[M]) -> M:
     """The worst part by :func:`severity` (the first among equals)."""
     return max(parts, key=severity)
+
+
+class Unitful(Measured, Protocol):
+    """A measured part with a unit."""
+
+    @property
+    def unit(self) -> str:
+        """Unit of the residual."""
+        ...
+
+
+U = TypeVar("U", bound=Unitful)
+
+#: Units an animator reads a constraint in (a relative tangent ratio is detail).
+ANIMATOR_UNITS = ("px", "degrees", "% of A₀")
+
+
+def headline(parts: Iterable[U]) -> U:
+    """The part a constraint's figures are from: the worst in :data:`ANIMATOR_UNITS`, else the worst.
+
+    An ``attach`` is headed by its point's gap in px, not by its tangent's ratio.
+    """
+    found = list(parts)
+    readable = [p for p in found if p.unit in ANIMATOR_UNITS]
+    return worst(readable or found)

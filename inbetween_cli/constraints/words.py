@@ -6,6 +6,8 @@ Reasons say what holds or fails and what to act on. The reasons of a kind's own
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from ..geom.trajectory import Track
 from ..scene.model import SegmentParam
 
@@ -99,10 +101,23 @@ def static_conformal(note: str) -> str:
     return f"{note}: a curve that does not move is conformal with it (extension A)"
 
 
-def same_weights(names: tuple[str, ...], support: str, note: str) -> str:
-    """Criterion 3 holds: equal weights."""
+def same_weights(
+    names: tuple[str, ...], support: str, note: str, sources: dict[str, str | None] | None = None
+) -> str:
+    """Criterion 3 holds: equal weights (by construction when ``sources`` says one curve's timing is shared).
+
+    ``sources`` maps each curve to the curve whose timing it takes (``timing_of``), or ``None``.
+    """
     also = f"; {note}" if note else ""
-    return f"{' and '.join(names)} interpolate their CVs with the same weights (support: {support}){also}"
+    lead, how = "", ""
+    takers = [n for n in names if sources and sources.get(n)]
+    roots = {(sources or {}).get(n) or n for n in names}
+    if takers and len(roots) == 1:
+        one = len(takers) == 1
+        takes = "takes its" if one else "take their"
+        lead = f"{' and '.join(takers)} {takes} timing from {roots.pop()} (timing_of), so "
+        how = " by construction"
+    return f"{lead}{' and '.join(names)} interpolate their CVs with the same weights{how} (support: {support}){also}"
 
 
 def different_weights(reasons: list[str], diff: float, support: str) -> str:
@@ -118,6 +133,8 @@ def track_differences(a: str, ta: Track, b: str, tb: Track) -> list[str]:
         out.append(f"{a} uses {ta.method}, {b} uses {tb.method}")
     if ta.ends != tb.ends:
         out.append(f"{a} has {ta.ends} ends, {b} has {tb.ends} ends")
+    elif ta.period != tb.period:
+        out.append(f"{a} loops every {ta.period:g} frames, {b} every {tb.period:g}")
     sa, sb = set(ta.times), set(tb.times)
     for t in sorted(sa - sb):
         out.append(f"{a} has a key at t={t:g} that {b} lacks")
@@ -151,3 +168,87 @@ def linear_and_unique(name: str, method: str, error: float, cond: float | None) 
     """Criterion 4 holds (with the condition number of a global system, when there is one)."""
     extra = f", condition number {fmt(cond)}" if cond is not None else ""
     return f"{name} uses {method}: linear in the data (superposition error {fmt(error)}) and unique{extra}"
+
+
+# --- fixes: what to do when a criterion fails ---------------------------------------------
+
+#: Methods that are linear in the data and keep weights summing to one.
+LINEAR_METHODS = ("tcb", "catmull-rom", "natural", "linear")
+#: A moving parameter: no fixed linear map.
+FIX_MOVING = "attach at a fixed parameter"
+#: Conformity fails but no single field differs (cannot happen for tracks that differ).
+FIX_SAME_TRACK = "give both curves the same key times, method, ends and T/C/B/ease values"
+#: What the quadratic kinds say: the theorem does not cover them.
+FIX_QUADRATIC = "cannot be guaranteed by the theorem: it is quadratic in the CVs; it is only measured"
+#: Inclusion: an inequality.
+FIX_INEQUALITY = (
+    "cannot be guaranteed by the theorem: it is an inequality, not a linear map; it is only measured"
+)
+
+
+def px(x: float) -> str:
+    """A distance in pixels: ``0.36 px``."""
+    return f"{fmt(x)} px"
+
+
+def fix_snap(curve: str, indices: tuple[int, ...], largest: float, t: float) -> str:
+    """Criterion 2's fix: what ``inbetween snap`` moves."""
+    what = f"CV {indices[0]}" if len(indices) == 1 else "CVs " + ", ".join(str(i) for i in indices)
+    return f"run `inbetween snap` (moves {curve}'s {what} by up to {px(largest)} at {at_t(t)})"
+
+
+def fix_keys_unsnappable(curves: tuple[str, ...], t: float, kind: str) -> str:
+    """Criterion 2's fix when ``inbetween snap`` does not move this kind (or nothing moves)."""
+    if kind in ("point", "derivative", "angle", "distance"):
+        return f"run `inbetween snap`, or redraw {' and '.join(curves)} at {at_t(t)} so it holds"
+    return f"redraw {' and '.join(curves)} at {at_t(t)} so it holds (`inbetween snap` does not move {kind} constraints)"
+
+
+def fix_weights(curve: str, method: str) -> str:
+    """An affine map's weights do not sum to one."""
+    return f"use tcb for {curve} (it uses {method}): its weights sum to one"
+
+
+def fix_nonlinear(method: str) -> str:
+    """Criterion 4's fix for a method that is not linear in the data."""
+    return f"use tcb or catmull-rom: {method} is not linear in the data"
+
+
+def fix_ill_conditioned(curve: str) -> str:
+    """Criterion 4's fix for a singular global system."""
+    return f"move {curve}'s keys farther apart in time, or use tcb (no global system)"
+
+
+def conformity_fixes(
+    a: str, ta: Track, b: str, tb: Track, superposition: Callable[[Track], float]
+) -> list[str]:
+    """What makes two tracks equal, ``a``'s side (the dependent one) first.
+
+    ``superposition(track) -> float`` is the measured superposition error (a method
+    that fails it is the one to change).
+    """
+    out = []
+    if ta.method != tb.method:
+        bad_a, bad_b = superposition(ta) > 1e-9, superposition(tb) > 1e-9
+        if bad_a and not bad_b:
+            out.append(f"use {tb.method} for both ({a} uses {ta.method})")
+        elif bad_b and not bad_a:
+            out.append(f"use {ta.method} for both ({b} uses {tb.method})")
+        elif bad_a and bad_b:
+            out.append(f"use tcb for both ({a} uses {ta.method}, {b} uses {tb.method})")
+        else:
+            out.append(f"use {tb.method} for both ({a} uses {ta.method})")
+    if ta.ends != tb.ends:
+        out.append(f"use {tb.ends} ends for both ({a} has {ta.ends} ends)")
+    sa, sb = set(ta.times), set(tb.times)
+    for t in sorted(sa - sb):
+        out.append(f"add a key to {b} at {at_t(t)} (`inbetween fix` inserts {b}'s own drawing there)")
+    for t in sorted(sb - sa):
+        out.append(f"add a key to {a} at {at_t(t)} (`inbetween fix` inserts {a}'s own drawing there)")
+    for name in ("tension", "continuity", "bias", "ease_in", "ease_out"):
+        pa, pb = ta.param(name), tb.param(name)
+        for t in sorted(sa & sb):
+            va, vb = pa[ta.times.index(t)], pb[tb.times.index(t)]
+            if va != vb:
+                out.append(f"set {name} {vb:g} on {a}'s key at {at_t(t)}, or {va:g} on {b}'s")
+    return out

@@ -38,7 +38,7 @@ def only_failing(r: ConstraintResult, criterion: str) -> list[str]:
 
 
 def snapped(data: dict[str, Any]) -> dict[str, Any]:
-    keys, _ = snap_keys(validated(data))
+    keys, _ = snap_keys(validated(data), shorten=False)
     for name, curve in data["curves"].items():
         for k, key in enumerate(curve["keys"]):
             key["cvs"] = keys[name][k].tolist()
@@ -110,7 +110,7 @@ def test_constraint_false_at_one_key_is_broken_at_keys() -> None:
     point, tangent = r.parts
     assert point.verdict == tangent.verdict == "broken-at-keys"
     reason = only_failing(r, "keys")[0]
-    assert reason.startswith("fails at the key t=24: residual 3 scene units > tolerance 0.0008"), reason
+    assert reason.startswith("fails at the key t=24: residual 3 px > tolerance 0.0008"), reason
     assert point.worst_key_t == 24
     assert point.worst_key_residual == pytest.approx(3.0)
 

@@ -57,7 +57,10 @@ def test_area_of_the_rotating_head_is_violated_between_keys() -> None:
     assert part.worst_key_residual < 1e-12  # every key is a rotation: same area
     assert strictly_between_keys(part.worst_frame)
     assert strictly_between_keys(part.worst_t)
-    assert part.worst_frame == int(np.floor(part.worst_t))  # a sample time is shown by the frame before it
+    # the worst frame is the output frame with the largest residual; the worst time is a sample
+    assert part.frame_residual == part.frame_residuals.max()
+    assert part.worst_frame == int(part.frame_numbers[np.argmax(part.frame_residuals)])
+    assert part.between_t == part.worst_t
     assert part.frame_residuals[0] < 1e-12 and part.frame_residuals[24] < 1e-12
 
 
@@ -67,7 +70,7 @@ def test_given_area_value_is_used() -> None:
     data = mickey([{"kind": "area", "curve": "head", "value": true_area * 1.01}])
     r = result(data)
     assert r.verdict == "broken-at-keys"
-    assert r.parts[0].worst_key_residual == pytest.approx(0.01 / 1.01, rel=1e-6)
+    assert r.parts[0].worst_key_residual == pytest.approx(100 * 0.01 / 1.01, rel=1e-6)  # percent
 
 
 # --- inclusion --------------------------------------------------------------------------
@@ -103,7 +106,7 @@ def test_small_circle_poking_out_between_keys_is_violated() -> None:
     assert part.criteria["keys"].ok
     assert part.max_residual == pytest.approx(45, abs=2)
     assert 20 <= part.worst_frame <= 28
-    assert part.unit == "scene units"
+    assert part.unit == "px"
 
 
 def test_outside_observed_and_violated() -> None:
@@ -185,7 +188,7 @@ def test_angle_of_tangents_rotating_together_is_guaranteed() -> None:
     reason = r.parts[0].criteria["linear"].reason
     assert reason.startswith("restricted form a' = σ·Rot(φ)·b' with σ=1, φ=90° from the first key holds")
     assert r.parts[0].max_residual < 1e-12
-    assert r.parts[0].unit == "radians"
+    assert r.parts[0].unit == "degrees"
 
 
 def scaled(points: np.ndarray, factor: float) -> np.ndarray:

@@ -147,7 +147,7 @@ def test_snap_asks_the_made_up_kind(level: None, monkeypatch: pytest.MonkeyPatch
     s = validated(data)
     lift = level_constraint("nose end", "head 0")
     with_levels(monkeypatch, snap, lift)
-    keys, moves = snap.snap_keys(s)
+    keys, moves = snap.snap_keys(s, shorten=False)
     assert moves and {m.curve for m in moves} == {"nose"}
     before = np.array([k.cvs for k in s.curves["nose"].keys])
     assert np.array_equal(keys["nose"][..., 0], before[..., 0])  # only heights moved

@@ -107,7 +107,7 @@ def test_report_json_matches_the_schema(rendered: tuple[Path, Path, Any]) -> Non
     assert all(set(p.criteria) == {"linear", "keys", "conformity", "unique"} for p in attach.parts)
     area = report.constraints[2]
     assert area.max_residual == area.parts[0].max_residual > area.tolerance
-    assert area.unit == "relative"
+    assert area.unit == "% of A₀"
     assert 0 < area.worst_frame < 48 and area.worst_frame != 24
     assert text.endswith("}\n")
 

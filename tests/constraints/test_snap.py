@@ -92,9 +92,11 @@ def test_snap_makes_the_attach_guaranteed(scene_file: Path, tmp_path: Path) -> N
     assert scene_file.read_bytes() == before  # the input is untouched
     r = result(read_scene(fixed).scene.model_dump())
     assert r.verdict == "guaranteed"
-    for part in r.parts:
-        assert part.worst_key_residual < 1e-9
-        assert part.max_residual < 1e-9
+    for part in r.parts:  # the numbers written are rounded within 1e-4 of the tolerance
+        assert part.worst_key_residual < 0.01 * part.tolerance
+        assert part.max_residual < 0.01 * part.tolerance
+    text = fixed.read_text()
+    assert "99999" not in text and "00000" not in text, "snap writes no float noise"
     validate = CliRunner().invoke(main, ["validate", str(fixed)])
     assert validate.exit_code == 0, validate.output
     assert "1 guaranteed" in validate.output

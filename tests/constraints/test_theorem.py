@@ -167,7 +167,7 @@ def snapped(data: dict[str, Any]) -> dict[str, Any]:
     for part in expand(s)[0].parts:
         if isinstance(part, DerivativePart):
             assume(abs(part.sigma(checker)) > 1e-2)
-    keys, _ = snap_keys(s)
+    keys, _ = snap_keys(s, shorten=False)
     for name, curve in data["curves"].items():
         for k, key in enumerate(curve["keys"]):
             key["cvs"] = keys[name][k].tolist()
@@ -185,7 +185,7 @@ def test_linear_constraint_true_at_keys_holds_on_every_frame(kind: str, data: st
         assert part.verdict == "guaranteed", (part.label, failed)
         assert not failed
         # at the keys too: snap made them exact
-        eps = POINT_EPS if part.unit == "scene units" else RELATIVE_EPS
+        eps = POINT_EPS if part.unit == "px" else RELATIVE_EPS
         assert part.worst_key_residual < eps, part.label
         assert part.max_residual < eps, (part.label, part.max_residual)
         assert np.all(part.frame_residuals < eps)

@@ -158,13 +158,13 @@ def test_zero_tangent_in_tangent_and_angle_constraints(tmp_path: Path) -> None:
         "; the tangent of hand at start is zero at t=0 (coincident CVs?), so it has no direction"
     )
 
-    # an angle with a zero tangent is undefined and counts as π
+    # an angle with a zero tangent is undefined and counts as 180°
     angle = part(rep, "angle")
     assert angle["verdict"] == "broken-at-keys"
-    assert angle["worst_key"] == {"t": 0.0, "residual": pytest.approx(math.pi)}
+    assert angle["worst_key"] == {"t": 0.0, "residual": pytest.approx(180.0)}
     assert angle["criteria"]["keys"]["reason"] == (
-        "fails at the key t=0: residual 3.14 radians > tolerance 1e-06; the tangent of hand at start is zero "
-        "at t=0 (coincident CVs?), so no angle is defined there (it counts as π)"
+        "fails at the key t=0: residual 180 degrees > tolerance 6e-05; the tangent of hand at start is zero "
+        "at t=0 (coincident CVs?), so no angle is defined there (it counts as 180°)"
     )
 
     # both sides zero everywhere: 0 = σ·0 holds; the angle between them is undefined (π)

@@ -1,6 +1,6 @@
 """``angle``: the angle between the tangents ``a'`` and ``b'`` is ``degrees``.
 
-Residual ``| ∠(a', b') − θ |`` in radians (π where a tangent is zero). An angle is not
+Residual ``| ∠(a', b') − θ |`` in degrees (180 where a tangent is zero). An angle is not
 a linear map, but in 2D its restricted form ``a' = σ Rot(φ) b'`` (the first key's
 rotation ``φ`` and magnitude ratio ``σ``) is one: when that form holds at every key,
 the part is linear (docs/theory.md; Hardock 1989, §4.9).
@@ -27,8 +27,17 @@ if TYPE_CHECKING:
     from ..parts import Builder
     from ..where import Where
 
-#: Tolerance of angles, in radians.
-ANGLE_TOLERANCE = 1e-6
+#: Fix of an angle whose restricted form fails.
+FIX_ANGLE = (
+    "keep the turn and length ratio of a' to b' the same at every key (then `inbetween snap` makes it "
+    "exact); otherwise it cannot be guaranteed by the theorem: an angle is not linear in the CVs; "
+    "it is only measured"
+)
+#: Fix of an angle between 3D tangents.
+FIX_ANGLE_3D = "cannot be guaranteed by the theorem: an angle between 3D tangents is not linear in the CVs; it is only measured"
+
+#: Tolerance of angles, in degrees: about 1e-6 radians.
+ANGLE_TOLERANCE = 6e-5
 
 
 @dataclass(frozen=True)
@@ -54,7 +63,7 @@ class AnglePart(PairPart[AngleParams]):
     """``∠(a', b') = degrees``."""
 
     kind = "angle"
-    unit = "radians"
+    unit = "degrees"
     order: int = 1
     degrees: float = 0.0
 
@@ -83,7 +92,7 @@ class AnglePart(PairPart[AngleParams]):
     def residual(self, ev: Evaluator, idx: slice | Array, params: AngleParams) -> Array:
         """``|∠(a', b') − θ|``; shape (m,)."""
         angle = shapes.unsigned_angle(ev.side(self.a, 1, idx), ev.side(self.b, 1, idx))
-        return np.nan_to_num(np.abs(angle - radians(float(self.degrees))), nan=np.pi)
+        return np.nan_to_num(np.degrees(np.abs(angle - radians(float(self.degrees)))), nan=180.0)
 
     def linear(self, ev: Evaluator, params: AngleParams) -> Criterion:
         """Linear when the restricted form ``a' = σ Rot(φ) b'`` holds at every key (2D)."""
@@ -91,6 +100,7 @@ class AnglePart(PairPart[AngleParams]):
             return Criterion(
                 False,
                 "an angle between 3D tangents is not a linear map; only the 2D restricted form a' = σ·Rot(φ)·b' is checked",
+                FIX_ANGLE_3D,
             )
         keys = ev.key_index(self.curves)
         ea, eb = ev.side(self.a, 1, keys), ev.side(self.b, 1, keys)
@@ -102,17 +112,25 @@ class AnglePart(PairPart[AngleParams]):
         r = np.linalg.norm(ea - target, axis=1) / size
         worst = int(np.argmax(r))
         form = f"a' = σ·Rot(φ)·b' with σ={fmt(sigma)}, φ={fmt(to_degrees(phi))}° from the first key"
-        if r[worst] <= self.tolerance:
+        if r[worst] <= radians(self.tolerance):  # a relative error: the tolerance in radians
             return Criterion(True, f"restricted form {form} holds at every key: a linear map")
         return Criterion(
             False,
             f"an angle is not a linear map, and its restricted form {form} fails at {at_t(ev.times[keys][worst])} (rotation or magnitude ratio changes; relative error {fmt(r[worst])})",
+            FIX_ANGLE,
         )
 
     def key_note(self, ev: Evaluator, idx: Array, params: AngleParams) -> str:
         """A zero tangent has no direction, so no angle."""
         return zero_tangent_note(
-            ev, self, idx, 1, params.floor, params.sigma, True, "no angle is defined there (it counts as π)"
+            ev,
+            self,
+            idx,
+            1,
+            params.floor,
+            params.sigma,
+            True,
+            "no angle is defined there (it counts as 180°)",
         )
 
     def snappable(self, rig: Rig) -> bool:

@@ -1,6 +1,6 @@
 """``area``: a closed curve encloses ``value`` (``A₀``, the first key's when not given).
 
-Residual ``| |A(t)| − A₀ | / max(A₀, floor)``, relative, with ``A`` the signed area of
+Residual ``100 · | |A(t)| − A₀ | / max(A₀, floor)``, in percent of ``A₀``, with ``A`` the signed area of
 the curve (:func:`~inbetween_cli.geom.shapes.signed_area`). Quadratic in the CVs, so
 never a linear map: only measured (docs/theory.md; Hardock 1989, §4.11).
 """
@@ -14,15 +14,16 @@ import numpy as np
 
 from ...geom import shapes
 from ..criteria import Criterion
+from ..words import FIX_QUADRATIC, fmt
 from .base import Array, Part, expands, register
 
 if TYPE_CHECKING:
     from ..evaluate import Evaluator
     from ..parts import Builder
 
-#: Relative tolerance of areas: keys drawn at 3 decimals of a pixel on a 100 px
-#: shape already differ by ~2e-5.
-AREA_TOLERANCE = 1e-4
+#: Tolerance of areas, in percent of A₀: keys drawn at 3 decimals of a pixel on a
+#: 100 px shape already differ by ~2e-3 %.
+AREA_TOLERANCE = 0.01
 #: Area references smaller than this fraction of the curve's squared extent (and
 #: than this many square scene units) count as zero (see :meth:`AreaPart.params`).
 AREA_FLOOR = 1e-9
@@ -42,7 +43,7 @@ class AreaPart(Part[AreaParams]):
     """``curve`` encloses ``value``."""
 
     kind = "area"
-    unit = "relative"
+    unit = "% of A₀"
     curve: str
     value: float | None = None
 
@@ -75,15 +76,20 @@ class AreaPart(Part[AreaParams]):
         )
 
     def residual(self, ev: Evaluator, idx: slice | Array, params: AreaParams) -> Array:
-        """``| |A| − A₀ | / max(A₀, floor)``; shape (m,)."""
+        """``100 · | |A| − A₀ | / max(A₀, floor)`` (percent); shape (m,)."""
         area = np.abs(shapes.signed_area(ev.rig.curves[self.curve].basis, ev.cvs_at(self.curve, idx)))
-        return np.abs(area - params.value) / max(params.value, params.floor)
+        return 100.0 * np.abs(area - params.value) / max(params.value, params.floor)
+
+    def note(self, params: AreaParams) -> str:
+        """``A₀`` in square pixels."""
+        return f"A₀ = {fmt(params.value)} px²"
 
     def linear(self, ev: Evaluator, params: AreaParams) -> Criterion:
         """Never: quadratic in the CVs."""
         return Criterion(
             False,
             'an area is quadratic in the CVs, not a linear map (docs/theory.md, "What is not a linear map")',
+            FIX_QUADRATIC,
         )
 
 

@@ -117,6 +117,10 @@ class Part(Generic[P]):
         """More on why it fails at the key ``ev.times[idx]`` (``"; ..."``), or ``""``."""
         return ""
 
+    def note(self, params: P) -> str:
+        """What the headline needs besides the residual (``A₀ = 1.23e+04 px²``), or ``""``."""
+        return ""
+
     # --- snap ---------------------------------------------------------------------------
 
     def snappable(self, rig: Rig) -> bool:

@@ -1,6 +1,6 @@
 """``distance``: the distance between two points is ``value`` (``δ``, the first key's when not given).
 
-Residual ``| |a − b| − δ |`` in scene units. A distance is not a linear map, but its
+Residual ``| |a − b| − δ |`` in px (scene units). A distance is not a linear map, but its
 restricted form ``a = b + τ`` (the first key's offset vector, stretched to ``δ``) is an
 affine one: when that form holds at every key the part is affine, kept when the weights
 sum to one (docs/theory.md; Hardock 1989, §4.9).
@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..criteria import Criterion, affine
-from ..words import at_t, fmt
+from ..words import FIX_QUADRATIC, at_t, fmt
 from .base import RESTRICTED_NEAR, Array, PairPart, expands, register
 
 if TYPE_CHECKING:
@@ -45,7 +45,7 @@ class DistancePart(PairPart[DistanceParams]):
     """``|a − b| = value``; ``value`` inferred from the first key when ``None``."""
 
     kind = "distance"
-    unit = "scene units"
+    unit = "px"
     value: float | None = None
 
     @classmethod
@@ -81,6 +81,8 @@ class DistancePart(PairPart[DistanceParams]):
         return Criterion(
             False,
             f"a distance is not a linear map, and its restricted form a = b + τ (τ = ({shown}) from the first key) fails at {at_t(ev.times[keys][worst])} by {fmt(r[worst])}: the offset vector changes",
+            "keep a − b the same vector at every key (then `inbetween snap` makes it exact); otherwise it "
+            + FIX_QUADRATIC,
         )
 
     def prepare_snap(self, ev: Evaluator, params: DistanceParams) -> DistanceSnap:

@@ -1,6 +1,6 @@
 """``inside`` / ``outside``: a curve lies inside (outside) a closed curve ``of``.
 
-Residual: the penetration depth, in scene units, of points sampled along the curve
+Residual: the penetration depth, in px (scene units), of points sampled along the curve
 (:data:`INCLUSION_SAMPLES` per segment) against ``of`` flattened to a polygon
 (:func:`~inbetween_cli.geom.shapes.penetration`). An inequality over every point of
 the curve, never a linear map: only measured (docs/theory.md; Hardock 1989, §4.9).
@@ -16,6 +16,7 @@ import numpy as np
 from ...geom import shapes
 from ...geom.bezier import flatten
 from ..criteria import Criterion
+from ..words import FIX_INEQUALITY
 from .base import Array, NoParams, Part, expands, register
 
 if TYPE_CHECKING:
@@ -32,7 +33,7 @@ FLATNESS = 0.05
 class InclusionPart(Part[NoParams]):
     """``curve`` lies on the ``inside`` (or outside) of the closed curve ``of``."""
 
-    unit = "scene units"
+    unit = "px"
     inside: ClassVar[bool]
     curve: str
     of: str
@@ -70,6 +71,7 @@ class InclusionPart(Part[NoParams]):
         return Criterion(
             False,
             'inclusion is an inequality over every point of the curve, not a linear map (docs/theory.md, "What is not a linear map")',
+            FIX_INEQUALITY,
         )
 
 

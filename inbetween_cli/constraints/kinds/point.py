@@ -1,6 +1,6 @@
 """``point``: a point of one curve equals a point of another, ``a = M b + τ``.
 
-Residual ``|a(t) − (M b(t) + τ)|`` in scene units (``M`` identity and ``τ`` zero
+Residual ``|a(t) − (M b(t) + τ)|`` in px (scene units: one is a PNG pixel) (``M`` identity and ``τ`` zero
 unless a transform is given). At fixed parameters it is the linear map
 ``A x = τ`` of the CVs (docs/theory.md; Hardock 1989, eq. 4.5), affine when ``τ ≠ 0``.
 """
@@ -29,7 +29,7 @@ class PointPart(PairPart[NoParams]):
     """``a = M b + τ``: ``matrix`` ``M`` (dim × dim) and ``offset`` ``τ`` (dim,), or ``None``."""
 
     kind = "point"
-    unit = "scene units"
+    unit = "px"
     matrix: tuple[tuple[float, ...], ...] | None = None
     offset: tuple[float, ...] | None = None
 
@@ -45,7 +45,7 @@ class PointPart(PairPart[NoParams]):
         a: Where,
         b: Where,
         override: float | None,
-        primary: str = "scene units",
+        primary: str = "px",
         transform: Any = None,
     ) -> PointPart:
         """``a = b`` (or ``a = M b + τ`` with a scene ``transform``); ``primary``: unit of ``override``."""
@@ -88,9 +88,7 @@ class PointPart(PairPart[NoParams]):
 @expands("point")
 def _point(builder: Builder, c: Any) -> list[PointPart]:
     return [
-        PointPart.between(
-            builder, builder.where(c.a), builder.where(c.b), c.tolerance, "scene units", c.transform
-        )
+        PointPart.between(builder, builder.where(c.a), builder.where(c.b), c.tolerance, "px", c.transform)
     ]
 
 
