@@ -105,10 +105,12 @@ def raster(frame: Frame) -> tuple[bytes, str]:
     """Draw ``frame``; its pixels, row-major, and their mode (``"RGB"`` or ``"RGBA"``).
 
     RGB when the background is opaque (smaller files, faster to draw and encode),
-    RGBA otherwise. AGG draws into its own buffer, which is returned as is: drawing
-    into a Pillow image instead costs three copies of the frame (the image into
-    AGG's buffer, back on ``flush``, then out again for the encoder) for the same
-    pixels.
+    RGBA otherwise, in straight (not premultiplied) alpha, as PNG stores it. AGG
+    draws into its own buffer, which is returned as is for RGB: drawing into a
+    Pillow image instead costs three copies of the frame (the image into AGG's
+    buffer, back on ``flush``, then out again for the encoder) for the same pixels.
+    AGG's RGBA buffer is premultiplied, so an RGBA frame is un-premultiplied
+    (:func:`unpremultiply`) first.
     """
     import aggdraw
 
@@ -147,9 +149,43 @@ def raster(frame: Frame) -> tuple[bytes, str]:
         color = (0, 160, 0) if marker.ok else (224, 0, 0)
         pen = aggdraw.Pen(color, 2.0)
         canvas.ellipse((marker.x - 4, marker.y - 4, marker.x + 4, marker.y + 4), pen)
+    pixels = canvas.tobytes()
+    if mode == "RGBA":
+        pixels = unpremultiply(pixels)
     if frame.labels:
-        return _draw_labels(frame, canvas.tobytes(), mode), mode
-    return canvas.tobytes(), mode
+        return _draw_labels(frame, pixels, mode), mode
+    return pixels, mode
+
+
+def unpremultiply(pixels: bytes) -> bytes:
+    """RGBA pixels with premultiplied alpha (AGG's buffer) → straight alpha (PNG's, Pillow's).
+
+    Each colour channel ``c`` of a pixel of alpha ``a > 0`` becomes
+    ``round(255 · c / a)`` (halves up, in integers: ``(255 c + ⌊a/2⌋) // a``),
+    at most 255; fully transparent pixels become ``(0, 0, 0, 0)``; opaque ones are
+    unchanged. Premultiplying to 8 bits loses precision where ``a`` is small: the
+    colour comes back within ``255 / (2a)`` levels or so (``±1`` at half alpha).
+
+    Parameters
+    ----------
+    pixels : bytes
+        ``(n, 4)`` RGBA bytes, row-major.
+
+    Returns
+    -------
+    bytes
+        The same length.
+    """
+    rgba = np.frombuffer(pixels, dtype=np.uint8).reshape(-1, 4)
+    alpha = rgba[:, 3:4].astype(np.uint32)
+    if bool((alpha == 255).all()):
+        return pixels
+    safe = np.maximum(alpha, 1)
+    colour = (rgba[:, :3].astype(np.uint32) * 255 + safe // 2) // safe
+    out = np.empty_like(rgba)
+    out[:, :3] = np.where(alpha > 0, np.minimum(colour, 255), 0)
+    out[:, 3:] = rgba[:, 3:]
+    return out.tobytes()
 
 
 def _overlay_paths(frame: Frame) -> tuple[FramePath, ...]:
