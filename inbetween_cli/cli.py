@@ -97,6 +97,7 @@ def main() -> None:
     inbetween SCENE -o DIR          render every frame to SVG and PNG, with a report
     inbetween validate SCENE...     check files and constraints, write nothing
     inbetween snap SCENE -o FIXED   move keys onto their linear constraints
+    inbetween fix SCENE -o FIXED    make constraints guaranteed where the theorem allows
     inbetween import SVG -o SCENE   make a scene from key drawings (Inkscape layers)
     inbetween sheet SCENE -o PNG    draw the frames on one contact sheet
     inbetween report merge DIR...   combine the reports of shards
@@ -751,6 +752,69 @@ def _times_option(value: str | None) -> list[float] | None:
     if not all(abs(t) < 1e9 for t in times):
         raise click.BadParameter(f"{value!r}: key times are finite numbers", param_hint="--at")
     return times
+
+
+@main.command("fix")
+@click.argument("scene", type=click.Path(dir_okay=False, exists=False))
+@click.option(
+    "-o",
+    "--output",
+    "out_file",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="The fixed scene file to write.",
+)
+@click.option("--in-place", is_flag=True, help="Overwrite SCENE itself.")
+@click.option("--dry-run", is_flag=True, help="Print the edits and the new verdicts; write nothing.")
+@click.option("--force", is_flag=True, help="Overwrite an existing output file.")
+@click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors.")
+def fix(scene: str, out_file: str | None, in_place: bool, dry_run: bool, force: bool, quiet: bool) -> None:
+    """Make SCENE's constraints guaranteed where the theorem allows, in one go.
+
+    Copies T/C/B/ease values between attached curves, inserts the keys one lacks,
+    switches non-linear methods to tcb, then snaps the keys; prints every edit and
+    the new verdicts. Keeps the input's comments and layout. Edits that conflict
+    are not made. Exit status as validate's, on the fixed scene.
+    """
+    import os
+
+    from .fix import plan_fix
+    from .outfolder.atomic import write_atomic
+    from .pipeline import check, plan
+    from .scene.load import read_scene, read_text
+
+    if in_place and out_file is not None and os.path.abspath(out_file) != os.path.abspath(scene):
+        raise click.UsageError("give -o or --in-place, not both")
+    if not in_place and out_file is None and not dry_run:
+        raise click.UsageError("give -o FIXED.yaml (or --in-place to overwrite SCENE, or --dry-run)")
+    target = scene if in_place or out_file is None else str(out_file)
+    if not dry_run and not in_place and os.path.exists(target):
+        if os.path.abspath(target) == os.path.abspath(scene):
+            raise click.UsageError(f"{target} is the input; use --in-place to overwrite it")
+        if not force:
+            raise click.UsageError(f"{target} exists; use --force to overwrite it")
+    try:
+        text = read_text(scene)
+        loaded = read_scene(scene, text)
+        planned = plan_fix(text, scene, loaded.scene, loaded.source)
+        fixed = read_scene(target, planned.text)
+        report = check(fixed.scene, target, plan(fixed.scene, formats=())).report
+        if not dry_run:
+            write_atomic(target, planned.text.encode("utf-8"))
+    except InbetweenError as err:
+        _fail(err)
+    if not quiet:
+        for e in planned.edits:
+            click.echo(e.text(), err=True)
+        for c in planned.conflicts:
+            click.echo(f"not edited: {', '.join(c.constraints)}: {c.why}", err=True)
+        done = "would write" if dry_run else "wrote"
+        click.echo(
+            f"{len(planned.edits) or 'no'} edit{'s' if len(planned.edits) != 1 else ''}; {done} {target}", err=True
+        )
+        for line in _table(report) if report.constraints else []:
+            click.echo(line, err=True)
+    sys.exit(_exit_code(report, False))
 
 
 @main.command("import")
