@@ -6,7 +6,8 @@ case (640×360, 20 curves): frames/s for SVG only, PNG only and both through
 timing the functions themselves on the same frames; our per-frame PNG time against
 the floor (Pillow encoding the same frames at ``compress_level=1`` alone); Pillow's
 levels and the zlib encoders against ours; two worker processes against one; peak
-RSS of a render of 240 and of 2,400 frames (each a fresh ``inbetween`` process);
+RSS of a render of 240 and of 2,400 frames (each a fresh ``inbetween`` process; SVG,
+PNG, and a streamed GIF on a small canvas);
 ``inbetween --help`` start-up; and a pass/fail line per target.
 
 Every figure is measured in this run, side by side: times are the best of a few
@@ -326,6 +327,7 @@ def main(argv: list[str] | None = None) -> int:
     repeat = 2 if quick else 3
     film = Case("film", 200, 1920, 1080, 12 if quick else 48)
     small = Case("small", 20, 640, 360, 48)
+    tiny = Case("tiny", 5, 160, 120, 48)
     began = time.perf_counter()
     print(f"inbetween benchmark{' (--quick)' if quick else ''}: {load()}")
     print(f"python {sys.version.split()[0]}, numpy {np.__version__}; times are the best of {repeat} runs\n")
@@ -390,13 +392,14 @@ def main(argv: list[str] | None = None) -> int:
         for case, fmt, why in (
             (film, "svg", "film case, SVG (PNG at 1080p would take minutes)"),
             (small, "png", "small case, PNG"),
+            (tiny, "gif", "tiny case (160×120), GIF only (animation.gif streamed)"),
         ):
             rows = memory(case, counts, fmt, work)
             (n0, r0, s0), (n1, r1, s1) = rows
             growth.append((r1 - r0) / r0)
             print(
                 f"  {why}: {n0} frames {r0:.1f} MB ({s0:.1f} s), {n1} frames {r1:.1f} MB ({s1:.1f} s): "
-                f"{(r1 - r0) / r0 * 100:+.1f} %"
+                f"{(r1 - r0) / r0 * 100:+.1f} %, ratio {r1 / r0:.2f}"
             )
     finally:
         shutil.rmtree(work, ignore_errors=True)
@@ -445,6 +448,11 @@ def main(argv: list[str] | None = None) -> int:
             f"peak RSS, {counts[1]} frames within {RSS_GROWTH * 100:g} % of {counts[0]} (small, PNG)",
             growth[1] * 100,
             growth[1] <= RSS_GROWTH,
+        ),
+        (
+            f"peak RSS, {counts[1]} frames within {RSS_GROWTH * 100:g} % of {counts[0]} (tiny, GIF)",
+            growth[2] * 100,
+            growth[2] <= RSS_GROWTH,
         ),
         (f"`inbetween --help` < {HELP_SECONDS:g} s", help_time, help_time < HELP_SECONDS),
         (
