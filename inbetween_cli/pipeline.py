@@ -618,10 +618,10 @@ def render(
                 feed.close(report, series)
                 feed = None
                 for name in stale:
-                    digest = file_sha256(os.path.join(out_dir, name))
-                    if digest is None:
+                    made = file_sha256(os.path.join(out_dir, name))
+                    if made is None:
                         raise RenderError(f"{os.path.join(out_dir, name)}: cannot be read back")
-                    out.record(name, digest, inputs(name))
+                    out.record(name, made, inputs(name))
                     written.append(name)
         finally:
             if feed is not None:
