@@ -164,7 +164,9 @@ def _conform(st: _State, dst: str, src: str) -> tuple[list[Any], list[Any]]:
         for f in KEY_FIELDS:
             if vd[f] != vs[f]:
                 writes.append((dst, t, f, vs[f]))
-                reads.append((src, t, f, vs[f]))
+            # both curves' values are relied upon, changed or not: a later edit must keep them
+            reads += [(src, t, f, vs[f]), (dst, t, f, vs[f])]
+    reads += [(c, None, f, getattr(st, f)[src]) for c in (src, dst) for f in ("method", "ends")]
     return writes, reads
 
 
@@ -201,10 +203,17 @@ def plan_tracks(scene: Scene) -> tuple[_State, dict[str, list[Any]], list[Confli
     pairs = [p for spec in specs for p in spec.parts if isinstance(p, PairPart)]
     rank = {n: i for i, n in enumerate(order(list(scene.curves), pairs))}
     needs.sort(key=lambda n: (n[1] != "linearize", rank[n[2]]))
+    # the curves of constraints that need no track edit are held as they are
+    held = [
+        (spec.name, part.curves)
+        for spec in specs
+        for part in spec.parts
+        if len(part.curves) == 2 and spec.name not in {n[0] for n in needs}
+    ]
     excluded: set[str] = set()
     conflicts: list[Conflict] = []
     while True:
-        st, planned, sides, clash = _plan_once(scene, needs, excluded, ev)
+        st, planned, sides, clash = _plan_once(scene, needs, excluded, ev, held)
         if clash is None:
             return st, planned, conflicts, sides
         conflicts.append(clash)
@@ -212,10 +221,16 @@ def plan_tracks(scene: Scene) -> tuple[_State, dict[str, list[Any]], list[Confli
 
 
 def _plan_once(
-    scene: Scene, needs: list[tuple[str, str, str, str]], excluded: set[str], ev: Checker
+    scene: Scene,
+    needs: list[tuple[str, str, str, str]],
+    excluded: set[str],
+    ev: Checker,
+    held: list[tuple[str, tuple[str, ...]]],
 ) -> tuple[_State, dict[str, list[Any]], dict[str, str], Conflict | None]:
     """One planning pass without the ``excluded`` constraints; stops at the first conflict."""
     st = _state(scene)
+    for name, (a, b) in held:
+        _try(st, name, [], _conform(st, a, b)[1])
     planned: dict[str, list[Any]] = {}
     sides: dict[str, str] = {}
     for name, what, a, b in needs:
