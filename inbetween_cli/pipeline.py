@@ -414,7 +414,7 @@ def _render_block(state: State, task: Block) -> list[tuple[str, str]]:
             if i % TRIM_EVERY == TRIM_EVERY - 1:
                 release_memory()
     except RenderError as err:  # disk full, no permission: the files done so far are recorded
-        err.done = done  # type: ignore[attr-defined]
+        err.done = done  # type: ignore[attr-defined]  # read back with getattr by the caller
         raise
     finally:
         if done:

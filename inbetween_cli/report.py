@@ -158,7 +158,7 @@ def part_report(p: PartResult) -> PartReport:
     return PartReport(
         label=p.label,
         kind=p.kind,
-        verdict=p.verdict,  # type: ignore[arg-type]
+        verdict=p.verdict,
         criteria={
             k: CriterionReport(ok=p.criteria[k].ok, reason=p.criteria[k].reason, fix=p.criteria[k].fix)
             for k in CRITERIA
@@ -197,7 +197,7 @@ def constraint_report(
     }
     if base is not None:
         return base.model_copy(update=values)
-    return ConstraintReport(**fields, **values)  # type: ignore[arg-type]
+    return ConstraintReport(**fields, **values)
 
 
 def summarize(verdicts: list[str]) -> Summary:
