@@ -204,7 +204,7 @@ def plan_tracks(scene: Scene) -> tuple[_State, dict[str, list[Any]], list[Confli
     rank = {n: i for i, n in enumerate(order(list(scene.curves), pairs))}
     needs.sort(key=lambda n: (n[1] != "linearize", rank[n[2]]))
     # the curves of constraints that need no track edit are held as they are
-    held = [
+    held: list[tuple[str, tuple[str, ...]]] = [
         (spec.name, part.curves)
         for spec in specs
         for part in spec.parts
@@ -466,7 +466,7 @@ def plan_fix(text: str, file: str, scene: Scene, source: Source) -> FixPlan:
         old_keys = compile_scene(loaded.scene).curves[m.curve].keys
         k = list(compile_scene(loaded.scene).curves[m.curve].track.times).index(m.t)
         for i in m.indices:
-            old = "[" + ", ".join(_num(x) for x in old_keys[k, i]) + "]"
-            new = "[" + ", ".join(_num(x) for x in keys[m.curve][k, i]) + "]"
-            edits.append(Edit(m.curve, m.t, f"cvs[{i}]", old, new, "snap"))
+            old_cvs = "[" + ", ".join(_num(x) for x in old_keys[k, i]) + "]"
+            new_cvs = "[" + ", ".join(_num(x) for x in keys[m.curve][k, i]) + "]"
+            edits.append(Edit(m.curve, m.t, f"cvs[{i}]", old_cvs, new_cvs, "snap"))
     return FixPlan(snapped, edits, conflicts)
