@@ -1,7 +1,7 @@
 # make demo: set up .venv with what rendering needs and render the sample.
 # make test: also install the test tools and run the suite.
-# make check: lint, schema and sample staleness, then the suite (CI runs `make check test`:
-# make builds each target once, so the suite runs once). make types: mypy (not yet in check).
+# make check: lint, types (mypy), schema and sample staleness, then the suite (CI runs
+# `make check test`: make builds each target once, so the suite runs once).
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
@@ -70,8 +70,7 @@ docs-images: $(RUN_STAMP)
 	$(BIN)/inbetween sheet samples/mickey-b1.yaml -o docs/images/mickey-b1-sheet.png --overlay --every 12 --cols 5 --cell-width 200 --force -q
 
 # the cheap checks first, the suite last (it also fails on stale samples and schemas)
-# TODO: add `types` once mypy is clean
-check: lint schemas-check samples-check test
+check: lint types schemas-check samples-check test
 
 bench: $(DEV_STAMP)
 	$(BIN)/python -m bench $(ARGS)
