@@ -5,7 +5,8 @@ is there, PyYAML's pure-Python parser otherwise: the same events, the same resul
 and plain data is built from the events here with the YAML 1.2 core schema, so no tag
 can construct an object, duplicate keys are errors and aliases expand within a budget.
 JSON is parsed by :mod:`json` (the data is authoritative) and positioned, on first
-use, by a small JSON token scanner.
+use, by a small JSON token scanner; its values and depth are held to the same limits
+as YAML's (:func:`_check_json_size`).
 
 Positions are recorded as character offsets in document order ("marks"): each value's
 start, each mapping key's start before its value, and each scalar's end after its
@@ -710,8 +711,87 @@ def parse(
             raise SourceError(str(err), 1, 1) from None
         except RecursionError:
             raise SourceError(_TOO_DEEP, 1, 1) from None
-        return Source(data, deferred=(text, lambda: _json_marks(text), None, None))
+        source = Source(data, deferred=(text, lambda: _json_marks(text), None, None))
+        _check_json_size(text, source, max_nodes, max_depth)
+        return source
     return _parse_yaml(text, max_nodes, max_depth, parser)
+
+
+#: Bytes that :func:`_json_bounds` deletes: all but brackets, braces, quotes and backslashes.
+_JSON_NOT_NESTING = bytes(sorted(set(range(256)) - set(b'[]{}"\\')))
+_BRACES_AS_BRACKETS = bytes.maketrans(b"{}", b"[]")
+
+
+def _json_bounds(text: str) -> tuple[int, int]:
+    """Upper bounds of the values and of the depth of JSON text that :mod:`json` accepted.
+
+    Computed on the text with a few whole-buffer byte operations, much faster than a walk
+    of the parsed data: every value but the root follows a comma or opens its container,
+    so ``values <= 1 + commas + containers``; and with strings and everything but the
+    brackets removed, each pass deleting every ``[]`` takes one level of nesting off, so
+    the passes count the levels of containers, which bound the depth of every value.
+    Both count what the YAML reader counts (:func:`_build`): every scalar and container,
+    not the mapping keys; a value's depth is the number of containers around it.
+    """
+    raw = text.encode("utf-8", "surrogatepass")
+    values = 1 + raw.count(b",") + raw.count(b"[") + raw.count(b"{")
+    if b"\\" in raw:  # escapes are only inside strings: drop them, so quotes delimit strings
+        raw = raw.replace(b"\\\\", b"").replace(b'\\"', b"")
+    nesting = b"".join(raw.translate(_BRACES_AS_BRACKETS, _JSON_NOT_NESTING).split(b'"')[::2])
+    levels = 0
+    while nesting:
+        nesting = nesting.replace(b"[]", b"")
+        levels += 1
+    return values, levels
+
+
+def _json_over_limit(data: Any, max_nodes: int, max_depth: int) -> tuple[Path, str] | None:
+    """The first value, in document order, past ``max_nodes`` values or ``max_depth`` levels.
+
+    Returns its path and the message, or ``None`` when the data is within both. One
+    iterator per open container; a path is built only for the value refused.
+    """
+
+    def children(value: Any) -> Any:
+        return iter(value.items()) if type(value) is dict else enumerate(value)
+
+    count = 1
+    keys: list[str | int] = []  # the path to the container iters[-1] walks
+    iters = [children(data)] if type(data) in (dict, list) else []
+    while iters:
+        for key, value in iters[-1]:
+            count += 1
+            if count > max_nodes:
+                return (
+                    *keys,
+                    key,
+                ), f"the document has more than {max_nodes:,} values; raise it with --limit values=N"
+            if len(iters) > max_depth:
+                return (*keys, key), f"nested deeper than {max_depth} levels; raise it with --limit depth=N"
+            if type(value) is dict or type(value) is list:
+                keys.append(key)
+                iters.append(children(value))
+                break
+        else:
+            iters.pop()
+            if keys:
+                keys.pop()
+    return None
+
+
+def _check_json_size(text: str, source: Source, max_nodes: int, max_depth: int) -> None:
+    """Refuse JSON past the values or depth limit, located like YAML's refusal.
+
+    The cheap bounds of :func:`_json_bounds` clear almost every file; only a file they do
+    not clear is walked value by value, to find the first value past a limit.
+    """
+    values, levels = _json_bounds(text)
+    if values <= max_nodes and levels <= max_depth:
+        return
+    found = _json_over_limit(source.data, max_nodes, max_depth)
+    if found is not None:
+        path, message = found
+        raise SourceError(message, *source.locate(path))
 
 
 class _DuplicateKey(ValueError):
