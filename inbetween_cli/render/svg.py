@@ -78,9 +78,15 @@ def path_data(path: FramePath) -> str:
 
 @lru_cache(maxsize=4096)
 def _style_attributes(style: PathStyle) -> tuple[tuple[str, str], ...]:
-    """Paint attributes of a style (cached: styles repeat on every frame)."""
-    fill, fill_opacity = _paint(style.fill)
-    stroke, stroke_opacity = _paint(style.stroke)
+    """Paint attributes of a style (cached: styles repeat on every frame).
+
+    The style's ``opacity`` multiplies the alpha of the stroke and of the fill
+    separately, as the scene format defines it and as PNG draws it: it is written into
+    ``stroke-opacity`` and ``fill-opacity``, never as the element's ``opacity`` (which
+    would composite stroke and fill first, so a stroke would hide its own fill).
+    """
+    fill, fill_opacity = _paint(style.fill, style.opacity)
+    stroke, stroke_opacity = _paint(style.stroke, style.opacity)
     out = [("fill", fill), ("stroke", stroke)]
     if fill_opacity is not None:
         out.append(("fill-opacity", fill_opacity))
@@ -92,8 +98,6 @@ def _style_attributes(style: PathStyle) -> tuple[tuple[str, str], ...]:
             out.append(("stroke-linecap", style.cap))
         if style.join != "miter":
             out.append(("stroke-linejoin", style.join))
-    if style.opacity != 1.0:
-        out.append(("opacity", fmt_numbers(np.array([style.opacity]))[0]))
     return tuple(out)
 
 
@@ -104,11 +108,14 @@ def _attributes(path: FramePath, data: str | None = None) -> dict[str, str]:
     return out
 
 
-def _paint(color: RGBA | None) -> tuple[str, str | None]:
+def _paint(color: RGBA | None, opacity: float = 1.0) -> tuple[str, str | None]:
+    """``(#rrggbb, opacity text or None when opaque)`` of a colour, its alpha times ``opacity``."""
     if color is None:
         return "none", None
     r, g, b, a = color
-    return f"#{r:02x}{g:02x}{b:02x}", (None if a == 255 else fmt_numbers(np.array([a / 255]))[0])
+    if a == 255 and opacity == 1.0:
+        return f"#{r:02x}{g:02x}{b:02x}", None
+    return f"#{r:02x}{g:02x}{b:02x}", fmt_numbers(np.array([a / 255 * opacity]))[0]
 
 
 def to_svg_reference(frame: Frame) -> str:

@@ -56,7 +56,7 @@ def test_svg_writes_cap_join_and_opacity() -> None:
     frame = frames(scene_text("{width: 10, cap: round, join: bevel, opacity: 0.5}"), [0])[0]
     text = to_svg(frame)
     assert 'stroke-linecap="round"' in text and 'stroke-linejoin="bevel"' in text
-    assert ' opacity="0.5"' in text
+    assert 'stroke-opacity="0.5"' in text and " opacity=" not in text  # per paint (test_svg_opacity.py)
     assert text == to_svg_reference(frame)  # the fast writer is svgwrite's bytes
 
 
