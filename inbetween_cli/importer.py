@@ -14,8 +14,11 @@ Rules, in the user's words (also in ``docs/import.md``):
   ``timing.frames`` runs from the first key time rounded down to the last rounded up.
 - Style: ``fill-opacity`` and ``stroke-opacity`` are folded into the colours
   (``#rrggbbaa``); the element's ``opacity`` too when it paints only one of fill and
-  stroke (the same picture), else it is the style's ``opacity`` (the element is
-  composited as a whole, as SVG does). The curve's style is its first key's; a later key
+  stroke (the same picture). When it paints both, it becomes the style's ``opacity``,
+  which multiplies the stroke's and the fill's alpha separately: an approximation
+  where the stroke overlaps the fill (SVG composites the element as a whole, so the
+  drawing's fill does not show through its stroke, and the scene's does), and a
+  warning says so, once per curve. The curve's style is its first key's; a later key
   carries ``style:`` with the fields that differ from it.
 - ``--into``: the ``keys`` of every imported curve are replaced (the whole value, so
   comments inside it go); a new key keeps the ``tension``, ``continuity``, ``bias``,
@@ -156,17 +159,31 @@ def _hex(color: str, alpha: float) -> str:
     return color if a == 255 else f"{color}{a:02x}"
 
 
+def opacity_approximated(style: Style, closed: bool) -> bool:
+    """Whether :func:`scene_style` keeps the element's ``opacity`` as the style's.
+
+    True when the element paints both its stroke and (a closed curve) its fill with an
+    ``opacity`` below 1: SVG composites stroke and fill, then applies the opacity; the
+    scene's ``opacity`` multiplies each paint's alpha, so where the stroke overlaps the
+    fill the two pictures differ (see the module docstring).
+    """
+    painted = style.stroke != "none" and style.width > 0 and style.fill != "none" and closed
+    return style.opacity != 1.0 and painted
+
+
 def scene_style(style: Style, closed: bool) -> dict[str, Any]:
     """A drawing's style as scene ``style`` fields (see the module docstring).
 
     ``stroke`` and ``fill`` are ``'#rrggbb'``, ``'#rrggbbaa'`` or ``None``; ``cap``,
-    ``join`` and ``opacity`` appear only when not ``butt``, ``miter``, ``1``.
+    ``join`` and ``opacity`` appear only when not ``butt``, ``miter``, ``1``. The
+    element's ``opacity`` is folded into the colours when it paints one of them only,
+    else kept as ``opacity`` (:func:`opacity_approximated`).
     """
     stroke = None if style.stroke == "none" else style.stroke
     fill = None if style.fill == "none" or not closed else style.fill
     stroke_alpha, fill_alpha = style.stroke_opacity, style.fill_opacity
     opacity = style.opacity
-    if opacity != 1.0 and (stroke is None or fill is None):
+    if opacity != 1.0 and not opacity_approximated(style, closed):
         stroke_alpha *= opacity
         fill_alpha *= opacity
         opacity = 1.0
@@ -237,6 +254,15 @@ def import_drawings(drawings: Drawings) -> Imported:
                         f"{key.source}: {curve.element}: {name!r} is an open subpath with a fill; "
                         "the scene fills closed curves only, so the fill is dropped"
                     )
+        for key, curve in zip(drawings.keys, drawn, strict=True):
+            if opacity_approximated(curve.style, closed):
+                notes.append(
+                    f"{key.source}: {curve.element}: {name!r} paints both fill and stroke with "
+                    f"opacity {fmt_number(curve.style.opacity, 3)}; SVG composites them first, the scene's "
+                    "opacity makes each translucent on its own, so where the stroke overlaps the fill "
+                    "the fill shows through it (fold the opacity into the colours to choose)"
+                )
+                break  # once per curve
         try:
             result = correspond([c.cvs for c in drawn], basis="bezier", degree=3, closed=closed)
         except ValueError as err:
