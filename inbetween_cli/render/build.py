@@ -64,14 +64,23 @@ class StyleTrack:
     keys interpolates as the other key's colour with alpha 0 (a fade); ``none`` at
     both is ``none``. Interpolated colours are rounded to whole bytes.
 
+    A cyclic curve (``ends: cyclic``) wraps instead of holding, as its CVs do
+    (:func:`~inbetween_cli.geom.trajectory.wrap`): a time is brought into the first
+    cycle ``[t_0, t_0 + period)``, and after the last key the style interpolates back to
+    the first key's, reached again at ``t_0 + period``.
+
     Attributes
     ----------
-    times : ndarray, shape (K,)
+    times : ndarray, shape (K,) or (K + 1,)
+        The key times; for a cyclic curve then ``t_0 + period``, where the first key's
+        style is repeated in every array below.
     stroke, fill : ndarray, shape (K, 4)
         RGBA of each key (zeros where ``none``).
     stroke_none, fill_none : ndarray of bool, shape (K,)
     width, opacity : ndarray, shape (K,)
     caps, joins : tuple of str, length K
+    period : float or None
+        The cycle length of a cyclic curve, else ``None`` (held ends).
     """
 
     times: Array
@@ -83,13 +92,22 @@ class StyleTrack:
     opacity: Array
     caps: tuple[str, ...]
     joins: tuple[str, ...]
+    period: float | None = None
 
     @classmethod
-    def of(cls, curve: Curve) -> StyleTrack | None:
-        """The track of ``curve``, or ``None`` when no key has a style (a constant style)."""
+    def of(cls, curve: Curve, period: float | None = None) -> StyleTrack | None:
+        """The track of ``curve``, or ``None`` when no key has a style (a constant style).
+
+        ``period``: the cycle length when the curve's ends are cyclic (its CV track's
+        :attr:`~inbetween_cli.geom.trajectory.Track.period`), else ``None``.
+        """
         if all(k.style is None for k in curve.keys):
             return None
         styles = key_styles(curve)
+        times = [float(k.t) for k in curve.keys]
+        if period is not None:  # the first key comes round again
+            styles.append(styles[0])
+            times.append(times[0] + float(period))
 
         def colors(field: str) -> tuple[Array, NDArray[np.bool_]]:
             parsed = [parse_color(v) if v is not None else None for v in (getattr(s, field) for s in styles)]
@@ -99,7 +117,7 @@ class StyleTrack:
         stroke, stroke_none = colors("stroke")
         fill, fill_none = colors("fill")
         return cls(
-            np.array([float(k.t) for k in curve.keys]),
+            np.array(times),
             stroke,
             stroke_none,
             fill,
@@ -108,10 +126,16 @@ class StyleTrack:
             np.array([float(s.opacity) for s in styles]),
             tuple(s.cap for s in styles),
             tuple(s.join for s in styles),
+            None if period is None else float(period),
         )
 
     def at(self, t: Array) -> list[PathStyle]:
         """The style at each of the times ``t`` (shape (m,)): a few numbers per time."""
+        t = np.asarray(t, dtype=np.float64)
+        if self.period is not None:  # as trajectory.wrap: into [t_0, t_0 + period)
+            t0 = self.times[0]
+            u = t0 + np.mod(t - t0, self.period)
+            t = np.where(u >= t0 + self.period, t0, u)
         last = self.times.shape[0] - 1
         j = np.searchsorted(self.times, t, side="right")
         i0, i1 = np.clip(j - 1, 0, last), np.clip(j, 0, last)
@@ -196,7 +220,7 @@ class FrameBuilder:
             self.plans[name] = _CurvePlan(
                 name, kind, matrix, basis.closed, path_style(curve.source.style), matrix.shape[0], moves
             )
-            track = StyleTrack.of(curve.source)
+            track = StyleTrack.of(curve.source, curve.track.period if curve.track.cyclic else None)
             if track is not None:
                 self.style_tracks[name] = track
         # for linear tracks, apply each path map to the keys once: points = W @ mapped
