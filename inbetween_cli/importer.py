@@ -25,7 +25,11 @@ Rules, in the user's words (also in ``docs/import.md``):
   ``ease_in`` and ``ease_out`` of the old key at the same ``t``. The curve's own
   ``style`` stays as written; a key whose drawing differs from it carries ``style:``.
   Curves of the scene that the drawing does not have are kept; curves of the drawing
-  that the scene does not have are added at the end of ``curves:``.
+  that the scene does not have are added at the end of ``curves:``. A curve with
+  ``timing_of`` takes its key times from the other curve, so its new keys carry only
+  ``cvs`` (and ``style``), in that curve's key order; the drawing's key times must be
+  that curve's (after the merge: the drawing's, when that curve is imported too), else
+  the curve is refused by name.
 """
 
 from __future__ import annotations
@@ -311,11 +315,16 @@ def _cvs_flow(cvs: Array) -> str:
     return "[" + ", ".join("[" + ", ".join(fmt_number(float(v)) for v in cv) + "]" for cv in cvs) + "]"
 
 
-def _key_flow(t: float, cvs: Array, style: dict[str, Any] | None, kept: dict[str, Any], as_json: bool) -> str:
+def _key_flow(
+    t: float | None, cvs: Array, style: dict[str, Any] | None, kept: dict[str, Any], as_json: bool
+) -> str:
+    """One key as a flow mapping; without ``t`` (``None``) for a curve with ``timing_of``."""
+
     def name(n: str) -> str:
         return _q(n) if as_json else n
 
-    parts = [f"{name('t')}: {_time_text(t)}", f"{name('cvs')}: {_cvs_flow(cvs)}"]
+    parts = [] if t is None else [f"{name('t')}: {_time_text(t)}"]
+    parts.append(f"{name('cvs')}: {_cvs_flow(cvs)}")
     for field_name in KEPT_KEY_FIELDS:
         if field_name in kept:
             parts.append(f"{name(field_name)}: {fmt_number(float(kept[field_name]), 12)}")
@@ -325,14 +334,45 @@ def _key_flow(t: float, cvs: Array, style: dict[str, Any] | None, kept: dict[str
 
 
 def _key_lines(
-    curve: ImportedCurve, base: dict[str, Any], old: dict[float, dict[str, Any]], as_json: bool
+    curve: ImportedCurve,
+    base: dict[str, Any],
+    old: dict[float, dict[str, Any]],
+    as_json: bool,
+    timed: bool = True,
 ) -> list[str]:
+    """The keys of ``curve`` as flow mappings; with ``timed`` false, ``cvs`` and ``style`` only.
+
+    A curve with ``timing_of`` takes its key times, T/C/B and easing from the other
+    curve, so its keys write none of them (``timed=False``).
+    """
     lines = []
     for t, cvs, style in zip(curve.times, curve.keys, curve.styles, strict=True):
         diff = style_difference(style, base)
+        if not timed:
+            lines.append(_key_flow(None, cvs, diff, {}, as_json))
+            continue
         kept = {f: v for f, v in old.get(t, {}).items() if f in KEPT_KEY_FIELDS}
         lines.append(_key_flow(t, cvs, diff, kept, as_json))
     return lines
+
+
+def _timing_times(scene: Any, name: str, imported: Imported) -> tuple[str, tuple[float, ...]]:
+    """The curve whose timing ``name`` takes (``timing_of``), and its key times after the merge.
+
+    The times are the drawing's when that curve, or a curve further along its
+    ``timing_of`` chain, is imported too (its keys are replaced by the drawing's); else the
+    scene's (the loader already gave ``name``'s keys those times).
+    """
+    curve = scene.curves[name]
+    source = curve.timing_of
+    other: str | None = source
+    seen = {name}
+    while other is not None and other not in seen and other in scene.curves:
+        if other in imported.curves:
+            return source, tuple(imported.times)
+        seen.add(other)
+        other = scene.curves[other].timing_of
+    return source, tuple(float(k.t) for k in curve.keys)
 
 
 def _curve_block(curve: ImportedCurve, indent: str) -> list[str]:
@@ -529,6 +569,24 @@ def merge_into(text: str, scene: Any, file: str, imported: Imported) -> tuple[st
                 )
             )
             continue
+        timed = old.timing_of is None
+        if not timed:
+            source, wanted = _timing_times(scene, name, imported)
+            if tuple(curve.times) != wanted:
+                line, column = _line_col(text, ext.keys.get(where + ("timing_of",), ext.keys.get(where, 0)))
+                problems.append(
+                    Problem(
+                        file,
+                        line,
+                        column,
+                        f"curves.{name}.timing_of",
+                        f"{name!r} takes its key times from {source!r} (timing_of), "
+                        f"t={', '.join(_time_text(t) for t in wanted)}, but the drawing has it at "
+                        f"t={', '.join(_time_text(t) for t in curve.times)}: draw it at the same times, "
+                        "or remove timing_of",
+                    )
+                )
+                continue
         span = ext.nodes.get(where + ("keys",))
         if span is None:
             raise SceneEditError(f"{file}: no position for curves.{name}.keys")
@@ -542,7 +600,7 @@ def merge_into(text: str, scene: Any, file: str, imported: Imported) -> tuple[st
             notes.append(
                 f"{name}: keys at t={', '.join(_time_text(t) for t in dropped)} are not in the drawing and are replaced"
             )
-        lines = _key_lines(curve, base, previous, as_json)
+        lines = _key_lines(curve, base, previous, as_json, timed)
         start, end = span
         if ext.flow[where + ("keys",)]:
             new = "[" + ", ".join(lines) + "]"
