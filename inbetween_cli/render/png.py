@@ -21,10 +21,12 @@ import numpy as np
 
 from . import caps, clip
 from .frame import RGBA, Frame, FramePath
+from .raster import unpremultiply  # noqa: F401  # png.unpremultiply, as before the backends
 
-if TYPE_CHECKING:  # imported where used, so that importing this module loads neither
-    import aggdraw
+if TYPE_CHECKING:  # imported where used, so that importing this module loads none of them
     from PIL import Image
+
+    from .raster import Canvas
 
 
 def _alpha(color: RGBA | None, opacity: float) -> RGBA | None:
@@ -34,90 +36,48 @@ def _alpha(color: RGBA | None, opacity: float) -> RGBA | None:
     return (color[0], color[1], color[2], int(round(color[3] * opacity)))
 
 
-def _path(path: FramePath) -> aggdraw.Path:
-    import aggdraw
-
-    p = aggdraw.Path()
-    for pts in clip.split(path.points, path.moves):  # one subpath per piece (AGG fills nonzero)
-        p.moveto(float(pts[0, 0]), float(pts[0, 1]))
-        if path.kind == "cubic":
-            flat = pts[1:].reshape(-1, 6).tolist()
-            for x1, y1, x2, y2, x3, y3 in flat:
-                p.curveto(x1, y1, x2, y2, x3, y3)
-        else:
-            for x, y in pts[1:].tolist():
-                p.lineto(x, y)
-    if path.closed:  # closes the last subpath, as SVG's Z
-        p.close()
-    return p
-
-
-def _agg_path(subpaths: list[clip.Subpath]) -> aggdraw.Path:
-    import aggdraw
-
-    p = aggdraw.Path()
-    for (x, y), commands, closed in subpaths:
-        p.moveto(x, y)
-        for command in commands:
-            if len(command) == 3:
-                (x1, y1), (x2, y2), (x3, y3) = command
-                p.curveto(x1, y1, x2, y2, x3, y3)
-            else:
-                p.lineto(*command[0])
-        if closed:
-            p.close()
-    return p
-
-
 def _draw_clipped(
-    canvas: aggdraw.Draw,
-    path: FramePath,
-    pen: aggdraw.Pen | None,
-    brush: aggdraw.Brush | None,
-    width: int,
-    height: int,
+    canvas: Canvas, path: FramePath, fill: RGBA | None, stroke: RGBA | None, width: int, height: int
 ) -> None:
     """Draw a path that reaches far outside the canvas, clipped first (:mod:`.clip`)."""
     safe = clip.safe_box(width, height)
-    reach = 2.0 + (4.0 * path.style.width if pen is not None else 0.0)  # miter joins: 4 × width
+    reach = 2.0 + (4.0 * path.style.width if stroke is not None else 0.0)  # miter joins: 4 × width
     reach = min(reach, clip.REACH * max(width, height) / 2)
     view = (-reach, -reach, width + reach, height + reach)
     runs = clip.split(path.points, path.moves)
-    if brush is not None:  # every subpath closed, one path: nonzero over all of them
+    if fill is not None:  # every subpath closed, one path: nonzero over all of them
         filled = []
         for pts in runs:
             part = clip.fill_outline(clip.tame(clip.edges(pts, path.kind, True), safe, view), safe)
             if part is not None:
                 filled.append(part)
         if filled:
-            canvas.path(_agg_path(filled), brush)
-    if pen is not None:
+            canvas.draw(canvas.subpaths(filled), fill, None, 0.0)
+    if stroke is not None:
         stroked = []
         for i, pts in enumerate(runs):
             closed = path.closed and i == len(runs) - 1  # Z closes the last subpath
             outline = clip.tame(clip.edges(pts, path.kind, closed), safe, view)
             stroked += clip.stroke_outline(outline, safe, closed)
         if stroked:
-            canvas.path(_agg_path(stroked), pen)
+            canvas.draw(canvas.subpaths(stroked), None, stroke, path.style.width)
 
 
-def raster(frame: Frame) -> tuple[bytes, str]:
+def raster(frame: Frame, backend: str | None = None) -> tuple[bytes, str]:
     """Draw ``frame``; its pixels, row-major, and their mode (``"RGB"`` or ``"RGBA"``).
 
     RGB when the background is opaque (smaller files, faster to draw and encode),
-    RGBA otherwise, in straight (not premultiplied) alpha, as PNG stores it. AGG
-    draws into its own buffer, which is returned as is for RGB: drawing into a
-    Pillow image instead costs three copies of the frame (the image into AGG's
-    buffer, back on ``flush``, then out again for the encoder) for the same pixels.
-    AGG's RGBA buffer is premultiplied, so an RGBA frame is un-premultiplied
-    (:func:`unpremultiply`) first.
+    RGBA otherwise, in straight (not premultiplied) alpha, as PNG stores it.
+    ``backend`` names the rasteriser (:mod:`.raster`; ``None``: the one selected,
+    else the fastest present). Every backend gets the same geometry: clipping
+    (:mod:`.clip`), caps and joins other than butt and miter (:mod:`.caps`) and the
+    labels (Pillow) are done here with the backend's fill and stroke.
     """
-    import aggdraw
+    from . import raster as backends
 
     background = frame.background or (0, 0, 0, 0)
     mode = "RGB" if background[3] == 255 else "RGBA"
-    canvas = aggdraw.Draw(mode, (frame.width, frame.height), tuple(background[: len(mode)]))
-    canvas.setantialias(True)
+    canvas: Canvas = backends.backend(backend).Canvas(frame.width, frame.height, mode, background)
     safe = clip.safe_box(frame.width, frame.height)
     drawn = frame.paths + _overlay_paths(frame)  # the overlay's: none in an ordinary frame
     # one test for the whole frame (an ordinary one), then per path only if it fails
@@ -125,67 +85,29 @@ def raster(frame: Frame) -> tuple[bytes, str]:
     for path in drawn:
         style = path.style
         fill, stroke = _alpha(style.fill, style.opacity), _alpha(style.stroke, style.opacity)
-        brush = aggdraw.Brush(fill[:3], fill[3]) if fill else None
-        pen = aggdraw.Pen(stroke[:3], style.width, stroke[3]) if stroke else None
-        if brush is None and pen is None:
+        if fill is None and stroke is None:
             continue
-        args = [a for a in (pen, brush) if a is not None]
         if not inside and not clip.within(path.points, safe):
             # reaches far outside the canvas: clipped first (see render.clip)
-            _draw_clipped(canvas, path, pen, brush, frame.width, frame.height)
-        elif pen is not None and (style.cap != "butt" or style.join != "miter"):
-            if brush is not None:
-                canvas.path(_path(path), brush)  # the fill alone: the stroke is drawn below
-            assert stroke is not None
+            _draw_clipped(canvas, path, fill, stroke, frame.width, frame.height)
+        elif stroke is not None and (style.cap != "butt" or style.join != "miter"):
+            if fill is not None:  # the fill alone: the stroke is drawn below
+                canvas.draw(canvas.path(path.points, path.kind, path.moves, path.closed), fill, None, 0.0)
             strokes, extras = caps.outline(path.points, path.kind, path.closed, path.moves, style)
-            canvas.path(_agg_path(strokes), pen)
+            canvas.draw(canvas.subpaths(strokes), None, stroke, style.width)
             if extras:
-                canvas.path(_agg_path(extras), aggdraw.Brush(stroke[:3], stroke[3]))
+                canvas.draw(canvas.subpaths(extras), stroke, None, 0.0)
         else:
-            canvas.path(_path(path), *args)
+            native = canvas.path(path.points, path.kind, path.moves, path.closed)
+            canvas.draw(native, fill, stroke, style.width)
     for marker in frame.markers:
         if not (-8 <= marker.x <= frame.width + 8 and -8 <= marker.y <= frame.height + 8):
             continue  # off the canvas (and AGG cannot place it there)
-        color = (0, 160, 0) if marker.ok else (224, 0, 0)
-        pen = aggdraw.Pen(color, 2.0)
-        canvas.ellipse((marker.x - 4, marker.y - 4, marker.x + 4, marker.y + 4), pen)
-    pixels = canvas.tobytes()
-    if mode == "RGBA":
-        pixels = unpremultiply(pixels)
+        canvas.ring(marker.x, marker.y, 4.0, (0, 160, 0) if marker.ok else (224, 0, 0), 2.0)
+    pixels = canvas.pixels()
     if frame.labels:
         return _draw_labels(frame, pixels, mode), mode
     return pixels, mode
-
-
-def unpremultiply(pixels: bytes) -> bytes:
-    """RGBA pixels with premultiplied alpha (AGG's buffer) → straight alpha (PNG's, Pillow's).
-
-    Each colour channel ``c`` of a pixel of alpha ``a > 0`` becomes
-    ``round(255 · c / a)`` (halves up, in integers: ``(255 c + ⌊a/2⌋) // a``),
-    at most 255; fully transparent pixels become ``(0, 0, 0, 0)``; opaque ones are
-    unchanged. Premultiplying to 8 bits loses precision where ``a`` is small: the
-    colour comes back within ``255 / (2a)`` levels or so (``±1`` at half alpha).
-
-    Parameters
-    ----------
-    pixels : bytes
-        ``(n, 4)`` RGBA bytes, row-major.
-
-    Returns
-    -------
-    bytes
-        The same length.
-    """
-    rgba = np.frombuffer(pixels, dtype=np.uint8).reshape(-1, 4)
-    alpha = rgba[:, 3:4].astype(np.uint32)
-    if bool((alpha == 255).all()):
-        return pixels
-    safe = np.maximum(alpha, 1)
-    colour = (rgba[:, :3].astype(np.uint32) * 255 + safe // 2) // safe
-    out = np.empty_like(rgba)
-    out[:, :3] = np.where(alpha > 0, np.minimum(colour, 255), 0)
-    out[:, 3:] = rgba[:, 3:]
-    return out.tobytes()
 
 
 def _overlay_paths(frame: Frame) -> tuple[FramePath, ...]:
@@ -229,11 +151,11 @@ def _draw_labels(frame: Frame, pixels: bytes, mode: str) -> bytes:
     return image.tobytes()
 
 
-def draw(frame: Frame) -> Image.Image:
+def draw(frame: Frame, backend: str | None = None) -> Image.Image:
     """Draw ``frame`` into a new :class:`PIL.Image.Image` (the pixels of :func:`raster`)."""
     from PIL import Image
 
-    pixels, mode = raster(frame)
+    pixels, mode = raster(frame, backend)
     return Image.frombytes(mode, (frame.width, frame.height), pixels)
 
 
@@ -302,7 +224,7 @@ def encode(pixels: bytes, width: int, height: int, channels: int, level: int = 1
     )
 
 
-def to_png(frame: Frame, compress_level: int = 1) -> bytes:
+def to_png(frame: Frame, compress_level: int = 1, backend: str | None = None) -> bytes:
     """PNG file bytes of ``frame`` (see :func:`raster` and :func:`encode`)."""
-    pixels, mode = raster(frame)
+    pixels, mode = raster(frame, backend)
     return encode(pixels, frame.width, frame.height, len(mode), compress_level)

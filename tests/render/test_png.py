@@ -75,7 +75,9 @@ def test_file_holds_the_raster_pixel_for_pixel() -> None:
     assert (expected != expected[0, 0]).any()  # something is drawn
 
 
-def test_golden_png_byte_for_byte() -> None:
+def test_golden_png_byte_for_byte(raster_backend: str) -> None:
+    if raster_backend != "aggdraw":
+        pytest.skip("the golden file is aggdraw's (the reference backend)")
     data = png.to_png(_golden_frame())
     if os.environ.get("INBETWEEN_UPDATE_GOLDEN"):
         EXPECTED.write_bytes(data)
