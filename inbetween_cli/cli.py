@@ -100,9 +100,15 @@ def main() -> None:
     inbetween fix SCENE -o FIXED    make constraints guaranteed where the theorem allows
     inbetween import SVG -o SCENE   make a scene from key drawings (Inkscape layers)
     inbetween sheet SCENE -o PNG    draw the frames on one contact sheet
+    inbetween sweep SCENE -o MESH   write the surfaces the curves sweep (OBJ, glTF, STL)
     inbetween report merge DIR...   combine the reports of shards
     inbetween schema                print the scene file's JSON Schema
     """
+
+
+def _count(n: int, noun: str) -> str:
+    """``n`` and ``noun``, plural unless ``n`` is 1: ``1 key``, ``2 keys``, ``0 frames``."""
+    return f"{n} {noun}{'' if n == 1 else 's'}"
 
 
 def _exit_code(report: Any, strict: bool) -> int:
@@ -188,6 +194,28 @@ _samples_option = click.option(
 _strict_option = click.option("--strict", is_flag=True, help="Exit 1 when any constraint is not guaranteed.")
 
 
+def _raster_callback(ctx: click.Context, param: click.Parameter, value: str | None) -> None:
+    """Select the rasteriser for this process and its workers (``render.raster.select``)."""
+    if value is None:
+        return
+    from .render import raster
+
+    try:
+        raster.select(value)
+    except ValueError as err:
+        raise click.BadParameter(str(err), ctx=ctx, param=param) from None
+
+
+_raster_option = click.option(
+    "--raster",
+    default=None,
+    metavar="NAME",
+    expose_value=False,
+    callback=_raster_callback,
+    help="PNG rasteriser: blend2d (the 'fast' extra) or aggdraw [default: the fastest installed].",
+)
+
+
 @main.command()
 @click.argument("scene", type=click.Path(dir_okay=False))
 @click.option(
@@ -246,6 +274,7 @@ _strict_option = click.option("--strict", is_flag=True, help="Exit 1 when any co
 )
 @click.option("--resume", is_flag=True, help="Only render frames that are missing or whose inputs changed.")
 @click.option("-q", "--quiet", is_flag=True, help="No progress or summary.")
+@_raster_option
 def render(
     scene: str,
     out_dir: str,
@@ -336,7 +365,8 @@ def render(
             click.echo(line, err=True)
         kept = f", {len(result.skipped)} up to date" if result.skipped else ""
         click.echo(
-            f"wrote {len(result.written)} files for {job.frames.shape[0]} frames to {out_dir}{kept}", err=True
+            f"wrote {_count(len(result.written), 'file')} for {_count(job.frames.shape[0], 'frame')} to {out_dir}{kept}",
+            err=True,
         )
     sys.exit(_exit_code(checked.report, strict))
 
@@ -432,7 +462,7 @@ def validate(
         if not quiet:
             s = loaded.scene
             click.echo(
-                f"{path}: ok: {len(s.curves)} curves, frames {s.timing.frames[0]}..{s.timing.frames[1]}"
+                f"{path}: ok: {_count(len(s.curves), 'curve')}, frames {s.timing.frames[0]}..{s.timing.frames[1]}"
             )
             for name in refinements(s):
                 click.echo(f"  refined {name}: {describe_refinement(s, name)}")
@@ -497,7 +527,8 @@ def snap(scene: str, out_file: str | None, in_place: bool, force: bool, quiet: b
                 err=True,
             )
         click.echo(
-            f"{'nothing moved' if not moves else f'{len(moves)} keys moved'}; wrote {target}", err=True
+            f"{'nothing moved' if not moves else _count(len(moves), 'key') + ' moved'}; wrote {target}",
+            err=True,
         )
 
 
@@ -549,6 +580,7 @@ def snap(scene: str, out_file: str | None, in_place: bool, force: bool, quiet: b
 @_limit_option
 @click.option("--force", is_flag=True, help="Overwrite an existing output file.")
 @click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors.")
+@_raster_option
 def sheet(
     scene: str,
     out_file: str,
@@ -625,7 +657,7 @@ def sheet(
         _fail(err)
     if not quiet:
         click.echo(
-            f"wrote {out_file}: {count} frames in {grid.rows} × {grid.cols} cells, {grid.width} × {grid.height} pixels",
+            f"wrote {out_file}: {_count(count, 'frame')} in {grid.rows} × {grid.cols} cells, {grid.width} × {grid.height} pixels",
             err=True,
         )
 
@@ -810,7 +842,8 @@ def fix(scene: str, out_file: str | None, in_place: bool, dry_run: bool, force: 
             click.echo(f"not edited: {', '.join(c.constraints)}: {c.why}", err=True)
         done = "would write" if dry_run else "wrote"
         click.echo(
-            f"{len(planned.edits) or 'no'} edit{'s' if len(planned.edits) != 1 else ''}; {done} {target}", err=True
+            f"{len(planned.edits) or 'no'} edit{'s' if len(planned.edits) != 1 else ''}; {done} {target}",
+            err=True,
         )
         for line in _table(report) if report.constraints else []:
             click.echo(line, err=True)
