@@ -319,6 +319,12 @@ def verdict(ok: bool) -> str:
     return "PASS" if ok else "FAIL"
 
 
+def _film_job(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
+    """The frame numbers and drawing times of the film case (its first 12 frames)."""
+    job = pipeline.plan(scene)
+    return job.frames[:12], job.times[:12]
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m bench", description="inbetween performance figures")
     parser.add_argument("--quick", action="store_true", help="fewer frames and repetitions (about a minute)")
@@ -381,6 +387,23 @@ def main(argv: list[str] | None = None) -> int:
         f"== workers, film case PNG, in turns: --jobs 1 {film.frames / one:.1f} frames/s, --jobs 2 {film.frames / two:.1f}"
     )
     print(f"  speed-up of 2 workers over 1: {one / two:.2f}×\n")
+    film_frames = list(FrameBuilder(film_scene, compile_scene(film_scene)).frames(*_film_job(film_scene)))
+    print("== rasterisers on the film case (png.raster alone, one thread, in turns)")
+    from inbetween_cli.render import raster
+
+    names = raster.available()
+    times = {}
+    for name in names:
+        times[name] = best(lambda name=name: [png.raster(f, name) for f in film_frames], repeat) / len(
+            film_frames
+        )
+        print(f"  {name:<10} {times[name] * 1000:7.2f} ms/frame")
+    if "blend2d" in times:
+        print(
+            f"  aggdraw / blend2d: {times['aggdraw'] / times['blend2d']:.2f}× (default: {raster.default()})\n"
+        )
+    else:
+        print("  blend2d not installed (pip install 'inbetween[fast]'): aggdraw only\n")
 
     work = tempfile.mkdtemp(prefix="inbetween-bench-")
     try:
