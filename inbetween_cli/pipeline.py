@@ -9,12 +9,9 @@ from __future__ import annotations
 import multiprocessing
 import os
 import re
-import signal
 import sys
 import time
-from collections import deque
 from collections.abc import Callable, Iterator
-from concurrent.futures import Future, ProcessPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,6 +23,7 @@ from .anim.feed import AnimationFeed, constraint_series, file_name
 from .constraints.check import Checker, ConstraintResult
 from .constraints.parts import expand
 from .errors import RenderError
+from .executors import Executor, LocalExecutor
 from .limits import DEFAULT, LimitExceeded, Limits, exceeded
 from .outfolder.atomic import ensure_dir, sync_folder, write_atomic
 from .outfolder.manifest import OutputFolder, file_sha256, sha256
@@ -320,15 +318,8 @@ class State:
 
 #: A block of frames: indices into the job, and names among theirs not to write (up to date).
 Block = tuple[NDArray[np.int64], frozenset[str]]
-
-_WORKER: State | None = None
-
-
-def _init_worker(state: State) -> None:
-    """Worker set-up: the frame builder and job; Ctrl-C is the parent's to handle."""
-    global _WORKER
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    _WORKER = state
+#: A block's files: ``(name, sha256)`` of each, in the order written.
+Done = list[tuple[str, str]]
 
 
 def _trimmer() -> Callable[[int], int] | None:
@@ -370,49 +361,59 @@ def release_memory() -> None:
         trim(0)
 
 
-def _render_block(state: State, task: Block) -> list[tuple[str, str]]:
-    """Build, encode and write the still files of ``task`` (indices into the job); ``(name, sha256)``.
+def _block_files(state: State, task: Block) -> Iterator[tuple[str, bytes]]:
+    """Build and encode the still files of ``task`` (indices into the job): ``(name, bytes)``.
 
-    Each frame in the job's still formats; with an overlay its review frame too, into
-    ``overlay/``; with onion skin its onion frame, into ``onion/``. Names in the task's
-    set (up to date, ``resume``) are not written.
+    Each frame in the job's still formats; with an overlay its review frame too, as
+    ``overlay/…``; with onion skin its onion frame, as ``onion/…``. Names in the task's
+    set (up to date, ``resume``) are not made.
     """
-    builder, job, overlay, out_dir = state.builder, state.job, state.overlay, state.out_dir
+    builder, job, overlay = state.builder, state.job, state.overlay
     block, skip = task
-    done: list[tuple[str, str]] = []
-
-    def put(name: str, frame: Frame, fmt: str) -> None:
-        data = encode(frame, fmt)
-        write_atomic(os.path.join(out_dir, *name.split("/")), data, sync=False)
-        done.append((name, sha256(data)))
-
     stills = job.stills
-    try:
-        frames = builder.frames(job.frames[block], job.times[block])
-        onions: Iterator[Frame] | None = None
-        if state.onion and stills:
-            timing = builder.scene.timing
-            onions = onion_frames(builder, timing, job.frames[block], job.times[block], state.onion)
-        for i, (index, frame) in enumerate(zip(block.tolist(), frames, strict=True)):
-            for fmt in stills:
-                name = frame_name(frame.number, fmt)
-                if name not in skip:
-                    put(name, frame, fmt)
-            if overlay is not None:
-                names = [overlay_name(frame.number, fmt) for fmt in stills]
-                if any(n not in skip for n in names):
-                    review = overlay.annotate(frame, index, float(job.times[index]), builder.rig)
-                    for name, fmt in zip(names, stills, strict=True):
-                        if name not in skip:
-                            put(name, review, fmt)
-            if onions is not None:
-                ghosted = next(onions)
-                for fmt in stills:
-                    name = onion_name(frame.number, fmt)
+    frames = builder.frames(job.frames[block], job.times[block])
+    onions: Iterator[Frame] | None = None
+    if state.onion and stills:
+        timing = builder.scene.timing
+        onions = onion_frames(builder, timing, job.frames[block], job.times[block], state.onion)
+    indices = block.tolist()
+    for i, frame in enumerate(frames):  # no zip: its reused tuple would keep the last frame alive
+        index = indices[i]
+        for fmt in stills:
+            name = frame_name(frame.number, fmt)
+            if name not in skip:
+                yield name, encode(frame, fmt)
+        if overlay is not None:
+            names = [overlay_name(frame.number, fmt) for fmt in stills]
+            if any(n not in skip for n in names):
+                review = overlay.annotate(frame, index, float(job.times[index]), builder.rig)
+                for name, fmt in zip(names, stills, strict=True):
                     if name not in skip:
-                        put(name, ghosted, fmt)
-            if i % TRIM_EVERY == TRIM_EVERY - 1:
-                release_memory()
+                        yield name, encode(review, fmt)
+        if onions is not None:
+            ghosted = next(onions)
+            for fmt in stills:
+                name = onion_name(frame.number, fmt)
+                if name not in skip:
+                    yield name, encode(ghosted, fmt)
+        if i % TRIM_EVERY == TRIM_EVERY - 1:
+            release_memory()
+
+
+def _write_files(out_dir: str, files: Iterator[tuple[str, bytes]] | list[tuple[str, bytes]]) -> Done:
+    """Write ``files`` into ``out_dir`` (each atomically, the folders flushed once): ``(name, sha256)``.
+
+    Raises
+    ------
+    RenderError
+        A write fails (disk full, no permission); its ``done`` holds the files
+        written before it.
+    """
+    done: Done = []
+    try:
+        for name, data in files:
+            write_atomic(os.path.join(out_dir, *name.split("/")), data, sync=False)
+            done.append((name, sha256(data)))
     except RenderError as err:  # disk full, no permission: the files done so far are recorded
         err.done = done  # type: ignore[attr-defined]  # read back with getattr by the caller
         raise
@@ -422,13 +423,21 @@ def _render_block(state: State, task: Block) -> list[tuple[str, str]]:
             for sub in (OVERLAY_DIR, ONION_DIR):
                 if any(n.startswith(sub + "/") for n, _ in done):
                     sync_folder(os.path.join(out_dir, sub))
+    return done
+
+
+def _render_block(state: State, task: Block) -> Done:
+    """Build, encode and write the still files of ``task`` here (this process or a local worker)."""
+    done = _write_files(state.out_dir, _block_files(state, task))
     release_memory()
     return done
 
 
-def _worker_block(task: Block) -> list[tuple[str, str]]:
-    assert _WORKER is not None
-    return _render_block(_WORKER, task)
+def _encode_block(state: State, task: Block) -> list[tuple[str, bytes]]:
+    """The still files of ``task`` as bytes, for this process to write (a Dask worker's task)."""
+    files = list(_block_files(state, task))
+    release_memory()
+    return files
 
 
 def start_method() -> str:
@@ -447,29 +456,17 @@ def start_method() -> str:
     return "forkserver" if "forkserver" in methods else "spawn"
 
 
-def _blocks_in_order(state: State, blocks: list[Block], jobs: int) -> Iterator[list[tuple[str, str]]]:
-    """Results of every block, in frame order: inline for one job, else worker processes.
+def _blocks_in_order(state: State, blocks: list[Block], executor: Executor) -> Iterator[Done]:
+    """``(name, sha256)`` of every block's files, in frame order, from ``executor``.
 
-    At most ``2 × jobs`` blocks are in flight, so memory does not grow with the job.
+    Local workers write their files themselves; a remote executor's (Dask) return
+    their bytes, written here as each block comes back in order.
     """
-    if jobs <= 1 or len(blocks) <= 1:
-        for block in blocks:
-            yield _render_block(state, block)
+    if not executor.remote:
+        yield from executor.in_order(_render_block, state, blocks)
         return
-    context = multiprocessing.get_context(start_method())
-    with ProcessPoolExecutor(jobs, mp_context=context, initializer=_init_worker, initargs=(state,)) as pool:
-        pending: deque[Future[list[tuple[str, str]]]] = deque()
-        try:
-            for block in blocks:
-                pending.append(pool.submit(_worker_block, block))
-                if len(pending) >= 2 * jobs:
-                    yield pending.popleft().result()
-            while pending:
-                yield pending.popleft().result()
-        except BaseException:
-            for future in pending:
-                future.cancel()
-            raise
+    for files in executor.in_order(_encode_block, state, blocks):
+        yield _write_files(state.out_dir, files)
 
 
 def render(
@@ -486,6 +483,7 @@ def render(
     onion: int = 0,
     results: list[ConstraintResult] | None = None,
     title: str = "inbetween",
+    executor: Executor | None = None,
 ) -> RenderResult:
     """Render ``job`` (and ``report``) into ``out_dir`` under its manifest and lock.
 
@@ -503,7 +501,9 @@ def render(
     one process. ``resume`` writes only the files that are missing, changed or made
     from other inputs; an animated file is all or nothing: when it is not up to date
     it is written again in full (every frame is built for it, only stale still files
-    are written). ``results`` (the checker's) give the player's residual series
+    are written). ``executor`` runs the blocks instead of ``jobs`` local processes
+    (:mod:`~inbetween_cli.executors`: a Dask cluster's workers return the files'
+    bytes and this process writes them, in the same order, the same bytes). ``results`` (the checker's) give the player's residual series
     when the report's parts carry none; ``title`` is the player's.
 
     Raises
@@ -585,7 +585,8 @@ def render(
             if progress and len(todo) < len(job.frames):
                 progress(len(job.frames) - len(todo))
             index = np.array(todo, dtype=np.int64)
-            size = BLOCK if jobs <= 1 else WORKER_BLOCK
+            runner = executor or LocalExecutor(jobs, start_method())
+            size = BLOCK if runner.workers <= 1 else WORKER_BLOCK
             blocks: list[Block] = []
             for s in range(0, index.shape[0], size):
                 part = index[s : s + size]
@@ -593,7 +594,7 @@ def render(
             saved = time.monotonic()
             state = State(builder, job, overlay, onion if stills else 0, out_dir)
             try:
-                for (block, _), done in zip(blocks, _blocks_in_order(state, blocks, jobs), strict=False):
+                for (block, _), done in zip(blocks, _blocks_in_order(state, blocks, runner), strict=False):
                     for name, digest in done:
                         out.record(name, digest, inputs(name))
                         written.append(name)
