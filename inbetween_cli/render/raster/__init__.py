@@ -6,9 +6,12 @@ butt caps and miter joins, a ring for the markers) and the finished pixels. Clip
 caps, joins other than SVG's defaults and labels are drawn by ``png`` with those
 primitives, so every backend draws the same geometry.
 
-Backends, fastest first (:data:`NAMES`): ``blend2d`` (the ``blend2d-python`` package,
-optional: ``pip install 'inbetween[fast]'``) and ``aggdraw`` (a dependency). The one
-used is the one named by :func:`select` (``--raster NAME``), else the fastest present.
+Backends in order of preference (:data:`NAMES`): ``aggdraw`` (a dependency) and
+``blend2d`` (the ``blend2d-python`` package, optional: ``pip install 'inbetween[fast]'``).
+The one used is the one named by :func:`select` (``--raster NAME``), else the first
+present. aggdraw stays first until ``make bench`` on a free machine shows blend2d faster
+(on a loaded machine the two measured the same), so a render's bytes do not depend on
+whether an optional package happens to be installed.
 :func:`select` also sets ``INBETWEEN_RASTER`` in the environment, so worker processes,
 however started, draw with the same backend.
 """
@@ -24,8 +27,8 @@ import numpy as np
 
 from ..frame import RGBA
 
-#: Backends, fastest first (measured on the film case, see ``make bench``).
-NAMES = ("blend2d", "aggdraw")
+#: Backends in order of preference: the default is the first one installed.
+NAMES = ("aggdraw", "blend2d")
 #: The library each backend imports (what ``available`` looks for).
 _LIBRARY = {"blend2d": "blend2d", "aggdraw": "aggdraw"}
 ENV = "INBETWEEN_RASTER"
