@@ -212,7 +212,7 @@ _raster_option = click.option(
     metavar="NAME",
     expose_value=False,
     callback=_raster_callback,
-    help="PNG rasteriser: blend2d (the 'fast' extra) or aggdraw [default: the fastest installed].",
+    help="PNG rasteriser: aggdraw or blend2d (the 'fast' extra)  [default: aggdraw]",
 )
 
 
