@@ -21,9 +21,10 @@ $(RUN_STAMP): pyproject.toml
 	touch $(RUN_STAMP)
 
 # the test, lint and type-checking tools on top, and the video and mesh extras so that the MP4,
-# glTF and STL tests run (and mypy sees trimesh): `pip install -e '.[dev,video,mesh]'`
+# glTF and STL tests run (and mypy sees trimesh), and the PNG tests run on both rasterisers:
+# `pip install -e '.[dev,video,mesh,fast]'`
 $(DEV_STAMP): $(RUN_STAMP) pyproject.toml
-	$(BIN)/python -m pip install --quiet -e '.[dev,video,mesh]'
+	$(BIN)/python -m pip install --quiet -e '.[dev,video,mesh,fast]'
 	touch $(DEV_STAMP)
 
 demo: $(RUN_STAMP)
