@@ -45,6 +45,21 @@ class Series(_Out):
     residual: list[float]
 
 
+class BoundReport(_Out):
+    """The largest residual over every time of the scene's range, in the part's unit."""
+
+    value: float = Field(description="The bound ε: the residual never exceeds it on [t0, t1].")
+    t: float = Field(description="A time where the bound is reached.")
+    exact: bool = Field(
+        description="true: no time of [t0, t1] exceeds it: the exact maximum over continuous time "
+        "(polynomial extrema), or, for a guaranteed part, the measured round-off of a residual the "
+        "theorem makes 0; false: the largest sampled residual (angles, inside/outside, clamped "
+        "curves, ...)."
+    )
+    t0: float = Field(description="First time of the range the bound covers (the scene's first drawing).")
+    t1: float = Field(description="Last time of that range (the scene's last drawing).")
+
+
 class PartReport(_Out):
     """A primitive part of a constraint."""
 
@@ -67,6 +82,9 @@ class PartReport(_Out):
     note: str | None = Field(None, description="What the figure needs besides its unit (an area's A₀).")
     visible: bool | None = Field(
         None, description="px parts: whether the largest residual is a quarter pixel or more; else null."
+    )
+    bound: BoundReport | None = Field(
+        None, description="The part's bound over the scene's time range (null in reports without one)."
     )
     series: Series
 
@@ -173,8 +191,47 @@ def part_report(p: PartResult) -> PartReport:
         unit=p.unit,
         note=p.note or None,
         visible=_visible(p.unit, max_residual),
+        bound=None
+        if p.bound is None
+        else BoundReport(
+            value=clean(p.bound.value), t=p.bound.t, exact=p.bound.exact, t0=p.span[0], t1=p.span[1]
+        ),
         series=series,
     )
+
+
+def _decided(p: PartReport) -> float:
+    """The residual a part's verdict is decided on: its exact bound when it has one."""
+    if p.bound is not None and p.bound.exact:
+        return max(p.max_residual, p.bound.value)
+    return p.max_residual
+
+
+def merge_bounds(bounds: list[BoundReport | None]) -> BoundReport | None:
+    """The shards' bounds as one run's: the largest value (earliest on ties), exact if all are."""
+    given = [b for b in bounds if b is not None]
+    if not given:
+        return None
+    best = max(given, key=lambda b: (b.value, -b.t))
+    return best.model_copy(update={"exact": all(b.exact for b in given)})
+
+
+def bound_text(p: PartReport) -> str | None:
+    """``stays within A₀ ± 0.2 % of A₀ for every t in [0, 48]`` (exact bounds only)."""
+    b = p.bound
+    if b is None or not b.exact:
+        return None
+    eps = f"{_g(b.value)} {p.unit}"
+    every = f"for every t in [{b.t0:g}, {b.t1:g}] (largest at t={b.t:g})"
+    if p.kind == "area":
+        return f"stays within A₀ ± {eps} {every}"
+    if p.kind == "point":
+        return f"within {eps} of each other {every}"
+    if p.kind == "distance":
+        return f"stays within δ ± {eps} {every}"
+    if p.kind == "derivative":
+        return f"derivatives within {eps} of each other {every}"
+    return f"residual within {eps} {every}"
 
 
 def constraint_report(
@@ -342,6 +399,9 @@ def to_markdown(report: Report) -> str:
                 f"{where_text(p)}; "
                 f"worst key t={p.worst_key.t:g}: {_g(p.worst_key.residual)}; tolerance {_g(p.tolerance)} {p.unit}{note}"
             )
+            bounded = bound_text(p)
+            if bounded:
+                lines.append(f"  - exact bound: {bounded}")
             over = frame_ranges(p.series, p.tolerance, p.unit)
             if over:
                 lines.append(f"  - over tolerance: {'; '.join(over)}")
@@ -466,10 +526,11 @@ def merge(reports: list[Report]) -> Report:
                     "worst_t": best.worst_t,
                     "worst_between": best.worst_between,
                     "visible": best.visible,
+                    "bound": merge_bounds([q.bound for q in candidates]),
                     "series": series,
                 }
             )
-            verdict = decide(merged.criteria, merged.max_residual, merged.tolerance)
+            verdict = decide(merged.criteria, _decided(merged), merged.tolerance)
             parts.append(merged.model_copy(update={"verdict": verdict}))
         constraints.append(constraint_report(c, parts))
     return Report(

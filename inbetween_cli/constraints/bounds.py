@@ -42,14 +42,17 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
 from numpy.polynomial import Chebyshev
+from numpy.polynomial import chebyshev as C
 from numpy.typing import NDArray
 
 from ..geom import polymax, polytime, shapes
 from ..geom.polytime import PolyFitError, TimePoly
+from ..geom.trajectory import Track
 from ..timeline import Rig
 from .detect import detect
 from .evaluate import Evaluator
@@ -125,7 +128,7 @@ def candidates(rig: Rig, part: Part[Any], params: Any, span: tuple[float, float]
     sides = tuple(w for w, _ in part.sides)
     found: list[float] = []
     try:
-        for a, b in polytime.pieces(breaks(rig, sides, part.curves), lo, hi):
+        for a, b in polytime.pieces(breaks(rig, sides, part.curves, (lo, hi)), lo, hi):
             found += [a, b, a + INSIDE * (b - a), b - INSIDE * (b - a)]
             if isinstance(part, PointPart):
                 found += _point(rig, part, a, b)
@@ -143,17 +146,36 @@ def candidates(rig: Rig, part: Part[Any], params: Any, span: tuple[float, float]
 
 
 def residual_at(rig: Rig, part: Part[Any], params: Any, times: Array) -> Array:
-    """The part's own residual at ``times`` (shape (m,)); shape (m,)."""
-    ev = Evaluator(rig, np.arange(times.shape[0], dtype=np.int64), times, samples=0)
+    """The part's own residual at ``times`` (shape (m,)); shape (m,).
+
+    Measured on the part's curves alone (a rig of those), not on every curve of the scene.
+    """
+    mine = Rig({c: rig.curves[c] for c in part.curves})
+    ev = Evaluator(mine, np.arange(times.shape[0], dtype=np.int64), times, samples=0)
     return detect(ev, [part], [params])[0].frame_residuals
 
 
 # --- pieces and sides ---------------------------------------------------------------------
 
 
-def breaks(rig: Rig, sides: tuple[Where, ...], curves: tuple[str, ...]) -> Array:
-    """Times where a side may stop being one polynomial: keys, moving keys, joint crossings."""
-    out = [t for c in curves for t in rig.curves[c].track.times]
+def breaks(
+    rig: Rig, sides: tuple[Where, ...], curves: tuple[str, ...], span: tuple[float, float] | None = None
+) -> Array:
+    """Times where a side may stop being one polynomial: keys, moving keys, joint crossings.
+
+    A cyclic track's keys repeat every period: within ``span`` they break at ``t + n · period``
+    too (every cycle's keys and the wrap at ``t₀ + period``).
+    """
+    out: list[float] = []
+    for c in curves:
+        track = rig.curves[c].track
+        out += list(track.times)
+        if track.cyclic and span is not None and track.period is not None:
+            knots = track.segment_times
+            n0 = int(np.floor((span[0] - knots[-1]) / track.period))
+            n1 = int(np.ceil((span[1] - knots[0]) / track.period))
+            for n in range(n0, n1 + 1):
+                out += [float(k) for k in knots + n * track.period]
     for w in sides:
         if w.moving is None:
             continue
@@ -169,9 +191,15 @@ def breaks(rig: Rig, sides: tuple[Where, ...], curves: tuple[str, ...]) -> Array
 def cv_poly(rig: Rig, curve: str, lo: float, hi: float) -> tuple[TimePoly, int]:
     """CVs of ``curve`` on ``[lo, hi]`` (coefficients (d + 1, n, dim)) and their degree ``d``."""
     c = rig.curves[curve]
-    w = polytime.weight_poly(c.track, lo, hi)
+    w = _weight_poly(c.track, lo, hi)
     assert w is not None  # linear tracks only (checked by candidates)
     return TimePoly(lo, hi, np.einsum("jk,knd->jnd", w.coef, c.keys)), w.degree
+
+
+@lru_cache(maxsize=4096)
+def _weight_poly(track: Track, lo: float, hi: float) -> TimePoly | None:
+    """:func:`~.polytime.weight_poly`, once per track and piece (curves share tracks)."""
+    return polytime.weight_poly(track, lo, hi)
 
 
 def side_values(rig: Rig, where: Where, order: int, x: TimePoly, t: Array) -> Array:
@@ -183,8 +211,11 @@ def side_values(rig: Rig, where: Where, order: int, x: TimePoly, t: Array) -> Ar
 def side_poly(rig: Rig, where: Where, order: int, lo: float, hi: float) -> TimePoly:
     """``where``'s point (or derivative) on ``[lo, hi]`` as a polynomial; coefficients (d + 1, dim)."""
     x, deg = cv_poly(rig, where.curve, lo, hi)
-    if where.moving is not None:
-        deg += max(rig.curves[where.curve].basis.degree - order, 0)
+    if where.moving is None:  # a fixed row: the CVs' polynomial, combined (no fit)
+        basis = rig.curves[where.curve].basis
+        row = basis.matrix(np.array([where.seg]), np.array([where.local]), order)[0]
+        return TimePoly(lo, hi, np.einsum("n,jnd->jd", row, x.coef))
+    deg += max(rig.curves[where.curve].basis.degree - order, 0)
     return polytime.fit(lambda t: side_values(rig, where, order, x, t), lo, hi, deg)
 
 
@@ -225,7 +256,24 @@ def _point(rig: Rig, part: PointPart, lo: float, hi: float) -> list[float]:
         return np.sum((a - mapped(part.matrix, b) - offset) ** 2, axis=1)
 
     a, b = side_poly(rig, part.a, 0, lo, hi), side_poly(rig, part.b, 0, lo, hi)
+    if part.a.moving is None and part.b.moving is None:  # the gap is a polynomial: square it exactly
+        return [polymax.maximize(_gap_squared(a, b, part.matrix, offset), (lo, hi))[1]]
     return [polymax.maximize(product(gap2, (a, b), 2 * max(a.degree, b.degree), factor), (lo, hi))[1]]
+
+
+def _gap_squared(
+    a: TimePoly, b: TimePoly, matrix: tuple[tuple[float, ...], ...] | None, offset: Array | float
+) -> Chebyshev:
+    """``|a − (M b + τ)|²`` from the sides' coefficients: Chebyshev products, no fit."""
+    n = max(a.coef.shape[0], b.coef.shape[0])
+    gap = np.zeros((n, a.coef.shape[1]))
+    gap[: a.coef.shape[0]] += a.coef
+    gap[: b.coef.shape[0]] -= mapped(matrix, b.coef)
+    gap[0] -= offset
+    q = np.zeros(1)
+    for d in range(gap.shape[1]):
+        q = C.chebadd(q, C.chebmul(gap[:, d], gap[:, d]))
+    return Chebyshev(q, domain=[a.lo, a.hi])
 
 
 def _distance(rig: Rig, part: DistancePart, lo: float, hi: float) -> list[float]:

@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import criteria, snapping, words
+from .bounds import Bound, part_bound
 from .criteria import Criterion
 from .detect import DETECT_BLOCK, detect
 from .evaluate import Evaluator, sample_times
@@ -51,7 +52,10 @@ class PartResult:
     ``frame_residual`` its residual; ``max_residual`` at ``worst_t`` is the largest over
     frames and the samples between them, and ``between_t`` is ``worst_t`` when that is
     a sample between frames (else ``None``). ``note`` is what the headline needs
-    besides the number (an area's ``A₀``).
+    besides the number (an area's ``A₀``). ``bound`` is the largest residual over the
+    scene's whole time range (:mod:`.bounds`): exact where the part's residuals are
+    polynomials in time, else the sampled maximum (``exact`` false); ``span`` is that
+    range ``(t₀, t₁)``.
     """
 
     label: str
@@ -71,6 +75,8 @@ class PartResult:
     between_t: float | None = None
     frame_numbers: NDArray[np.int64] | None = None
     note: str = ""
+    bound: Bound | None = None
+    span: tuple[float, float] = (0.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -131,6 +137,17 @@ class Checker(Evaluator):
                 max_res, worst_t = d.top, float(self.detect[d.at])
                 if worst_t not in drawn:
                     between = worst_t
+            if all(c.ok for c in crits.values()):
+                # The theorem makes the residual identically 0 on the whole range: what is
+                # measured is round-off, and the bound is exact without its polynomials
+                # (which would cost ~0.05 s a part: 100 attachments would take 6x the check).
+                bound = Bound(max_res, worst_t, True)
+            else:
+                bound = part_bound(self, part, j.params, self.span)
+            if bound is None:
+                bound = Bound(max_res, worst_t, False)
+            elif not max_res <= bound.value:  # the sampled maximum above the bound: round-off
+                bound = Bound(max_res, worst_t, True)
             if self.n_frames:
                 i = int(np.argmax(d.frame_residuals))  # the earliest among equals (or the first NaN)
                 worst_frame, frame_res = int(self.frames[i]), float(d.frame_residuals[i])
@@ -138,7 +155,7 @@ class Checker(Evaluator):
                 PartResult(
                     part.label,
                     part.kind,
-                    decide(crits, max_res, part.tolerance),
+                    decide(crits, max(max_res, bound.value) if bound.exact else max_res, part.tolerance),
                     crits,
                     part.tolerance,
                     part.unit,
@@ -153,6 +170,8 @@ class Checker(Evaluator):
                     between,
                     self.frames,
                     part.note(j.params),
+                    bound,
+                    self.span,
                 )
             )
         out, k = [], 0

@@ -89,6 +89,8 @@ class Evaluator:
         self.frames = np.asarray(frames, dtype=np.int64)
         self.frame_times = np.asarray(frame_times, dtype=np.float64)
         whole = self.frame_times if scene_times is None else np.asarray(scene_times, dtype=np.float64)
+        #: The scene's time range ``(t₀, t₁)``: exact bounds (:mod:`.bounds`) hold over it.
+        self.span = (float(whole.min()), float(whole.max())) if whole.size else (0.0, 0.0)
         self.extra = sample_times(self.frame_times, samples, whole)
         key_times = sorted({t for c in rig.curves.values() for t in c.track.times})
         self.key_times = np.array(key_times, dtype=np.float64)

@@ -192,7 +192,8 @@ def degree(track: Track, lo: float, hi: float) -> int:
     if not track.linear:
         raise ValueError(f"method {track.method!r} is not linear in the data")
     times = track.times
-    if track.method == "step" or len(times) == 1 or hi <= times[0] or lo >= times[-1]:
+    outside = not track.cyclic and (hi <= times[0] or lo >= times[-1])  # a cyclic track loops: no hold
+    if track.method == "step" or len(times) == 1 or outside:
         return 0
     base = 1 if track.method == "linear" else 3
     return base * 3 if eased(track) else base

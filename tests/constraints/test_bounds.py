@@ -9,6 +9,7 @@ residuals at round-off level).
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -21,6 +22,7 @@ from inbetween_cli.constraints.detect import detect
 from inbetween_cli.constraints.evaluate import Evaluator
 from inbetween_cli.constraints.kinds import Part
 from inbetween_cli.constraints.parts import expand
+from inbetween_cli.scene.load import load_scene
 from inbetween_cli.timeline import Rig, compile_scene
 
 from . import _scenes as S
@@ -183,3 +185,27 @@ def scenes(draw: st.DrawFn) -> dict[str, Any]:
 def test_bounds_property(data: dict[str, Any]) -> None:
     for part, params, bound, rig in bounds_of(data):
         assert_exact(part, params, bound, rig, dense=4_801)
+
+
+def test_cyclic_tracks_have_exact_bounds_across_the_wrap(tmp_path: Path) -> None:
+    """A cyclic track's key times repeat every period: the pieces are cut there too (two cycles)."""
+    text = Path("samples/lantern-cycle.yaml").read_text()
+    text = text.replace("frames: [0, 23]", "frames: [0, 48]")
+    text = text.replace("ends: cyclic}", "ends: cyclic, period: 24}")
+    text = text[: text.index("constraints:")] + (
+        "constraints:\n"
+        "  - {kind: area, curve: lantern}\n"
+        "  - {kind: distance, a: {curve: tassel, at: end}, b: {curve: cord, at: end}}\n"
+        "  - {kind: point, a: {curve: tassel, at: end}, b: {curve: lantern, at: {0: 0.5, 40: 3.5}}}\n"
+    )
+    path = tmp_path / "cycle.yaml"
+    path.write_text(text)
+    scene = load_scene(path)
+    rig = compile_scene(scene)
+    assert rig.curves["lantern"].track.cyclic
+    ev = Evaluator(rig, np.arange(49), np.arange(49.0), samples=0)
+    parts = [p for spec in expand(scene) for p in spec.parts]
+    assert len(parts) == 3
+    for part in parts:
+        params = part.params(ev)
+        assert_exact(part, params, part_bound(ev, part, params, SPAN), rig, 20_001)

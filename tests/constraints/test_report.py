@@ -241,3 +241,37 @@ def test_overlay_marker_sits_on_the_constrained_point(rendered: tuple[Path, Path
         expected = at(HEAD, rotate(circle_cvs(), degrees), 1.5)  # nose start = head(1.5)
         assert np.allclose([found[0].x, found[0].y], expected, atol=0.01)
         assert glyphs((out / "overlay" / f"frame_{frame:04d}.svg").read_text())[0] == "tick"
+
+
+def test_every_part_reports_its_bound(rendered: tuple[Path, Path, Any]) -> None:
+    """Exact bounds (issue 13 §7.2): areas and guaranteed parts exact, inside sampled; report.md says so."""
+    _, out, _ = rendered
+    report = Report.model_validate_json((out / "report.json").read_text())
+    by_name = {c.name: c for c in report.constraints}
+    for p in by_name["nose-on-head"].parts:
+        assert p.bound is not None and p.bound.exact and p.bound.value == p.max_residual
+    (area,) = by_name["head-area"].parts
+    assert area.bound is not None and area.bound.exact
+    assert area.bound.value >= area.max_residual and (area.bound.t0, area.bound.t1) == (0, 48)
+    (inside,) = by_name["eye-in-head"].parts
+    assert inside.bound is not None and not inside.bound.exact
+    assert inside.bound.value == inside.max_residual
+    md = (out / "report.md").read_text()
+    assert f"stays within A₀ ± {area.bound.value:.3g} % of A₀ for every t in [0, 48]" in md
+    assert "px of each other for every t in [0, 48]" in md
+
+
+def test_a_violation_between_samples_is_never_missed(tmp_path: Path) -> None:
+    """With no samples, a distance that holds at every frame is violated between them: the bound decides."""
+    data = mickey(
+        [{"kind": "distance", "a": {"curve": "nose", "at": "end"}, "b": {"curve": "head", "at": 0.3}}],
+        rotations={0: 0.0, 24: 35.0, 48: -25.0},
+    )
+    res = run("validate", "--json", "--samples", "0", str(write(tmp_path, data)))
+    (part,) = json.loads(res.stdout)["files"][0]["report"]["constraints"][0]["parts"]
+    assert part["bound"]["exact"] and part["bound"]["value"] > part["max_residual"]
+    data["constraints"][0]["tolerance"] = (part["bound"]["value"] + part["max_residual"]) / 2
+    res = run("validate", "--json", "--samples", "0", str(write(tmp_path, data)))
+    (part,) = json.loads(res.stdout)["files"][0]["report"]["constraints"][0]["parts"]
+    assert part["max_residual"] <= part["tolerance"] < part["bound"]["value"]
+    assert part["verdict"] == "violated"
