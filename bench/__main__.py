@@ -205,7 +205,9 @@ def encoders(scene: Scene, count: int, repeat: int) -> tuple[list[tuple[str, flo
         t = measure(f"Pillow compress_level={level}", pil(level), images)
         floor = t if level == 1 else floor
     measure(
-        "ours: png.encode (filter none, zlib-ng level 1)", lambda r: png.encode(r[0], w, h, len(r[1])), rasters
+        "ours: png.encode (filter none, zlib-ng level 1)",
+        lambda r: png.encode(r[0], w, h, len(r[1])),
+        rasters,
     )
     from isal import isal_zlib
 
