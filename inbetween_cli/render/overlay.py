@@ -12,7 +12,7 @@ frame, adding neutral overlay elements (:class:`~.frame.FrameMarker`,
 - ``derivative`` (tangent) and ``angle``: both directions as short arrows from ``a``'s
   point (``a′`` dark, ``b′`` sky blue, ``b′`` scaled by σ so that equal means
   parallel), and the angle between them in degrees;
-- ``area``, ``inside``, ``outside``: the curve tinted, and its value: the area as a
+- ``area``, ``inside``, ``outside``, ``above``, ``below``: the curve tinted, and its value: the area as a
   percentage of A₀, the penetration depth in pixels;
 - a moving parameter: a diamond at the current parameter on its curve, ``u=…``.
 
@@ -342,7 +342,7 @@ def _whole(op: OverlayPart, frame: Frame, rig: Rig, cvs: dict[str, Array], r: fl
         reference = float(getattr(op.params, "value", 0.0))
         area = float(abs(shapes.signed_area(rig.curves[curve].basis, cvs[curve])[0]))
         text = f"area {100 * area / reference:.2f}% of A₀" if reference > 0 else f"area {area:.1f} px²"
-    elif part.kind in ("inside", "outside"):
+    elif part.kind in ("inside", "outside", "above", "below"):
         text = f"{part.kind}: depth {r:.1f} px"
     else:
         text = f"{part.kind}: {r:.3g} {part.unit}"

@@ -383,6 +383,28 @@ class OutsideConstraint(_Constraint):
     of: str
 
 
+class AboveConstraint(_Constraint):
+    """No point of ``curve`` goes below ``of`` (an open or closed curve, a line: a floor), measured vertically."""
+
+    kind: Literal["above"]
+    curve: str
+    of: str = Field(
+        description="The floor: at each x it spans, curve's points must have a y no larger than its y "
+        "(above, as the canvas is drawn: y grows downward); no constraint outside its x-span."
+    )
+
+
+class BelowConstraint(_Constraint):
+    """No point of ``curve`` goes above ``of`` (a ceiling), measured vertically."""
+
+    kind: Literal["below"]
+    curve: str
+    of: str = Field(
+        description="The ceiling: at each x it spans, curve's points must have a y no smaller than its y; "
+        "no constraint outside its x-span."
+    )
+
+
 class FilletConstraint(_Constraint):
     """``joiner`` starts on ``a`` and ends on ``b``, tangent to both (eq. 4.8)."""
 
@@ -444,6 +466,8 @@ Constraint = Annotated[
         AreaConstraint,
         InsideConstraint,
         OutsideConstraint,
+        AboveConstraint,
+        BelowConstraint,
         FilletConstraint,
         TJunctionConstraint,
         IntersectionConstraint,
@@ -462,6 +486,8 @@ CONSTRAINT_KINDS = (
     "area",
     "inside",
     "outside",
+    "above",
+    "below",
     "fillet",
     "t-junction",
     "intersection",

@@ -5,7 +5,7 @@ Importing this package registers every built-in kind (see :mod:`.base`).
 
 from __future__ import annotations
 
-from . import angle, area, derivative, distance, inclusion, point
+from . import angle, area, derivative, distance, inclusion, point, side
 from .angle import AnglePart
 from .area import AreaPart
 from .base import PART_KINDS, SCENE_KINDS, NoParams, PairPart, Part, expands, register
@@ -13,10 +13,13 @@ from .derivative import DerivativePart
 from .distance import DistancePart
 from .inclusion import InclusionPart, InsidePart, OutsidePart
 from .point import PointPart
+from .side import AbovePart, BelowPart, SidePart
 
 __all__ = [
     "PART_KINDS",
     "SCENE_KINDS",
+    "AbovePart",
+    "BelowPart",
     "AnglePart",
     "AreaPart",
     "DerivativePart",
@@ -28,6 +31,7 @@ __all__ = [
     "PairPart",
     "Part",
     "PointPart",
+    "SidePart",
     "angle",
     "area",
     "derivative",
@@ -36,4 +40,5 @@ __all__ = [
     "inclusion",
     "point",
     "register",
+    "side",
 ]
