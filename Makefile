@@ -21,10 +21,10 @@ $(RUN_STAMP): pyproject.toml
 	touch $(RUN_STAMP)
 
 # the test, lint and type-checking tools on top, and the video and mesh extras so that the MP4,
-# glTF and STL tests run (and mypy sees trimesh), and the PNG tests run on both rasterisers:
-# `pip install -e '.[dev,video,mesh,fast]'`
+# glTF and STL tests run (and mypy sees trimesh), and the PNG tests run on both rasterisers, and the Dask tests:
+# `pip install -e '.[dev,video,mesh,fast,dask]'`
 $(DEV_STAMP): $(RUN_STAMP) pyproject.toml
-	$(BIN)/python -m pip install --quiet -e '.[dev,video,mesh,fast]'
+	$(BIN)/python -m pip install --quiet -e '.[dev,video,mesh,fast,dask]'
 	touch $(DEV_STAMP)
 
 demo: $(RUN_STAMP)

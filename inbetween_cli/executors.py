@@ -206,7 +206,7 @@ class DaskExecutor:
         futures: dict[Any, int] = {}
         done: dict[int, R] = {}
         submitted = handed = 0
-        running = as_completed()
+        running = as_completed(loop=client.loop)
 
         def submit() -> None:
             nonlocal submitted

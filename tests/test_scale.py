@@ -221,6 +221,8 @@ HEAVY = (
     "defusedxml",
     "imageio_ffmpeg",
     "trimesh",
+    "distributed",
+    "dask",
 )
 COMMANDS = ["render", "validate", "snap", "import", "sheet", "sweep", "schema"]
 
