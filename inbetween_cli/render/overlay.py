@@ -42,6 +42,7 @@ from ..constraints.check import ConstraintResult, PartResult
 from ..constraints.evaluate import Evaluator
 from ..constraints.kinds import Part
 from ..constraints.kinds.base import PairPart, mapped
+from ..constraints.kinds.contact import ContactPart, closest
 from ..constraints.where import Where
 from ..geom import shapes
 from ..timeline import Rig
@@ -350,6 +351,34 @@ def _whole(op: OverlayPart, frame: Frame, rig: Rig, cvs: dict[str, Array], r: fl
     out.items.append(_Item(float(x), float(y), ok, op.constraint, text, f"{op.constraint}: {op.label}"))
 
 
+def _contact(op: OverlayPart, rig: Rig, cvs: dict[str, Array], r: float, size: float, out: _Drawn) -> None:
+    """Contact: the two closest points marked, the gap between them, and its length (or the angle)."""
+    part = op.part
+    assert isinstance(part, ContactPart)
+    ra, rb = rig.curves[part.a], rig.curves[part.b]
+    _, u, v = closest(ra.basis, cvs[part.a][0], rb.basis, cvs[part.b][0])
+    pa = ra.basis.at(np.array([u]))[0] @ cvs[part.a][0]
+    pb = rb.basis.at(np.array([v]))[0] @ cvs[part.b][0]
+    if not _finite(pa, pb):
+        return
+    ok = _ok(r, op.tolerance)
+    for point, who in ((pa, part.a), (pb, part.b)):
+        out.glyphs.append(
+            FrameMarker(
+                float(point[0]), float(point[1]), "circle", B_END, size * 0.7, 1.5, f"closest on {who}"
+            )
+        )
+    if part.tangent:
+        text = "" if ok else f"tangents {r:.1f}° apart"
+    else:
+        if not ok:
+            out.lines.append(_line("gap", pa, pb, FAIL, 2.0))
+        text = "" if ok else f"gap {r:.1f} px"
+    out.items.append(
+        _Item(float(pa[0]), float(pa[1]), ok, op.constraint, text, f"{op.constraint}: {op.label}")
+    )
+
+
 def annotate(overlay: Overlay, frame: Frame, index: int, time: float, rig: Rig) -> Frame:
     """``frame`` with the overlay of the job's frame number ``index`` (drawing time ``time``)."""
     size = overlay.size
@@ -359,6 +388,8 @@ def annotate(overlay: Overlay, frame: Frame, index: int, time: float, rig: Rig) 
         r = float(op.residuals[index])
         if isinstance(op.part, PairPart):
             _pair(op, rig, cvs, r, time, size, out)
+        elif isinstance(op.part, ContactPart):
+            _contact(op, rig, cvs, r, size, out)
         else:
             _whole(op, frame, rig, cvs, r, out)
     clusters = _cluster(out.items, size)

@@ -405,6 +405,23 @@ class BelowConstraint(_Constraint):
     )
 
 
+class WholeCurve(Model):
+    """A whole curve (no parameter): contact finds where on it the touching point is."""
+
+    curve: str = Field(description="Curve name.")
+
+
+class ContactConstraint(_Constraint):
+    """Curves ``a`` and ``b`` touch somewhere, wherever that is on each frame (the real Mickey's nose)."""
+
+    kind: Literal["contact"]
+    a: WholeCurve
+    b: WholeCurve
+    tangent: bool = Field(
+        False, description="Also keep the tangents at the touching points parallel (measured in degrees)."
+    )
+
+
 class FilletConstraint(_Constraint):
     """``joiner`` starts on ``a`` and ends on ``b``, tangent to both (eq. 4.8)."""
 
@@ -468,6 +485,7 @@ Constraint = Annotated[
         OutsideConstraint,
         AboveConstraint,
         BelowConstraint,
+        ContactConstraint,
         FilletConstraint,
         TJunctionConstraint,
         IntersectionConstraint,
@@ -488,6 +506,7 @@ CONSTRAINT_KINDS = (
     "outside",
     "above",
     "below",
+    "contact",
     "fillet",
     "t-junction",
     "intersection",

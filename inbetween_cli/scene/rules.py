@@ -190,7 +190,7 @@ def _check_name(scene: Scene, name: str, path: Path) -> list[tuple[Path, str]]:
 
 def _check_ref(scene: Scene, ref: CurveRef, path: Path) -> list[tuple[Path, str]]:
     bad = _check_name(scene, ref.curve, path + ("curve",))
-    if bad:
+    if bad or not hasattr(ref, "at"):  # a whole curve (contact's a and b) has no parameter
         return bad
     segments = curve_basis(scene.curves[ref.curve]).segments
     if isinstance(ref.at, dict) and not ref.at:

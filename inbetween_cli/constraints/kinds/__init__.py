@@ -5,10 +5,11 @@ Importing this package registers every built-in kind (see :mod:`.base`).
 
 from __future__ import annotations
 
-from . import angle, area, derivative, distance, inclusion, point, side
+from . import angle, area, contact, derivative, distance, inclusion, point, side
 from .angle import AnglePart
 from .area import AreaPart
 from .base import PART_KINDS, SCENE_KINDS, NoParams, PairPart, Part, expands, register
+from .contact import ContactPart, ContactTangentPart
 from .derivative import DerivativePart
 from .distance import DistancePart
 from .inclusion import InclusionPart, InsidePart, OutsidePart
@@ -20,6 +21,8 @@ __all__ = [
     "SCENE_KINDS",
     "AbovePart",
     "BelowPart",
+    "ContactPart",
+    "ContactTangentPart",
     "AnglePart",
     "AreaPart",
     "DerivativePart",
@@ -34,6 +37,7 @@ __all__ = [
     "SidePart",
     "angle",
     "area",
+    "contact",
     "derivative",
     "distance",
     "expands",
