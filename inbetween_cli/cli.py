@@ -217,14 +217,14 @@ _raster_option = click.option(
 
 
 @main.command()
-@click.argument("scene", type=click.Path(dir_okay=False))
+@click.argument("scenes", nargs=-1, required=True, metavar="SCENE...", type=click.Path(dir_okay=False))
 @click.option(
     "-o",
     "--output",
     "out_dir",
     required=True,
     type=click.Path(file_okay=False),
-    help="Folder for the frames.",
+    help="Folder for the frames (with several scenes: DIR/<scene name>/ for each).",
 )
 @click.option(
     "--frames",
@@ -273,10 +273,31 @@ _raster_option = click.option(
     "--force", is_flag=True, help="Overwrite files in DIR this tool did not write (it never deletes any)."
 )
 @click.option("--resume", is_flag=True, help="Only render frames that are missing or whose inputs changed.")
+@click.option(
+    "--executor",
+    type=click.Choice(["local", "dask"]),
+    default="local",
+    show_default=True,
+    help="Where the frames render: processes of this machine (--jobs) or the workers of a Dask cluster "
+    "(--scheduler; pip install 'inbetween[dask]').",
+)
+@click.option(
+    "--scheduler",
+    default=None,
+    metavar="ADDRESS",
+    help="The Dask scheduler, tcp://HOST:PORT  [default: $DASK_SCHEDULER_ADDRESS]",
+)
+@click.option(
+    "--scheduler-timeout",
+    type=click.FloatRange(0.1, 3600),
+    default=10.0,
+    show_default=True,
+    help="Seconds to wait for the Dask scheduler and a worker.",
+)
 @click.option("-q", "--quiet", is_flag=True, help="No progress or summary.")
 @_raster_option
 def render(
-    scene: str,
+    scenes: tuple[str, ...],
     out_dir: str,
     frames: str | None,
     fmt: str,
@@ -289,9 +310,16 @@ def render(
     shard: str | None,
     force: bool,
     resume: bool,
+    executor: str,
+    scheduler: str | None,
+    scheduler_timeout: float,
     quiet: bool,
 ) -> None:
     """Render SCENE's frames into DIR as frame_NNNN.svg / .png, with report.json and report.md.
+
+    With several scenes, each renders into DIR/<scene name>/ (its file name without
+    the extension), one after another on the same workers, with one progress display
+    and a summary table; the exit status is the worst of all.
 
     Animated formats write one file each: animation.gif, animation.apng,
     animation.mp4 (the video extra), animation.json (Lottie) and index.html (a
@@ -313,62 +341,223 @@ def render(
             "render the animated formats in a job of their own, without --shard",
             param_hint="--shard",
         )
-    import os
-
-    from .pipeline import check, overlay_plan, plan
+    if scheduler is not None and executor != "dask":
+        raise click.BadParameter("--scheduler needs --executor dask", param_hint="--scheduler")
+    many = len(scenes) > 1
+    targets = _scene_folders(scenes, out_dir) if many else [(scenes[0], out_dir)]
+    settings: dict[str, Any] = {
+        "first": first,
+        "last": last,
+        "frames": frames,
+        "formats": formats,
+        "shard": shard_k_n,
+        "shard_text": shard,
+        "limits": limits,
+        "samples": samples,
+        "overlay": overlay,
+        "many": many,
+        "options": {"force": force, "resume": resume, "jobs": jobs or default_jobs(), "onion": onion},
+    }
     from .pipeline import render as run
-    from .scene.load import read_scene
-    from .timeline import compile_scene
 
+    runner = None
     try:
-        loaded = read_scene(scene, limits=limits)
-        span = _frame_span(loaded.scene, first, last, frames, "rendering")
-        if span is None:
-            lo, hi = loaded.scene.timing.frames
-            raise click.BadParameter(
-                f"{frames!r} selects no frame of the scene's range {lo}:{hi}", param_hint="--frames"
+        if executor == "dask":
+            from .executors import DaskExecutor
+
+            runner = DaskExecutor.connect(scheduler, scheduler_timeout)
+        prepared: list[dict[str, Any]] = []
+        rows: list[tuple[str, int, Any, int]] = []  # scene, frames, report, exit status
+        for path, folder in targets:
+            try:
+                prepared.append(_prepare_render(path, folder, settings))
+            except (InbetweenError, click.BadParameter) as err:
+                if not many:
+                    raise
+                _scene_problem(path, err)
+                rows.append((path, 0, None, EXIT_INPUT))
+        total = sum(int(p["job"].frames.shape[0]) for p in prepared)
+        written = 0
+        show = not quiet and sys.stderr.isatty()
+        with (
+            click.progressbar(length=total, label="rendering", file=sys.stderr) if show else _no_bar() as bar
+        ):
+            for p in prepared:
+                try:
+                    result = run(
+                        p["scene"],
+                        p["folder"],
+                        p["job"],
+                        progress=bar.update if show else None,
+                        executor=runner,
+                        **p["options"],
+                    )
+                except InbetweenError as err:
+                    if not many:
+                        raise
+                    _scene_problem(p["path"], err)
+                    rows.append((p["path"], int(p["job"].frames.shape[0]), None, EXIT_INPUT))
+                    continue
+                except KeyboardInterrupt:
+                    click.echo(
+                        f"interrupted: the frames finished so far are in {p['folder']}; --resume completes them",
+                        err=True,
+                    )
+                    sys.exit(130)
+                report = p["checked"].report
+                rows.append((p["path"], int(p["job"].frames.shape[0]), report, _exit_code(report, strict)))
+                written += len(result.written)
+        if not many and not quiet:  # after the bar is gone
+            report = prepared[0]["checked"].report
+            for line in _table(report) if report.constraints else []:
+                click.echo(line, err=True)
+            kept = f", {len(result.skipped)} up to date" if result.skipped else ""
+            frames_done = _count(prepared[0]["job"].frames.shape[0], "frame")
+            click.echo(
+                f"wrote {_count(len(result.written), 'file')} for {frames_done} to {out_dir}{kept}", err=True
             )
-        job = plan(loaded.scene, first, last, formats, shard_k_n, limits)
-        if job.frames.shape[0] == 0:
-            raise click.BadParameter(
-                f"shard {shard} has no frames: there are fewer frames than shards", param_hint="--shard"
-            )
-        rig = compile_scene(loaded.scene)
-        checked = check(loaded.scene, scene, job, samples, rig)
-        options: dict[str, Any] = {
-            "overlay": overlay_plan(loaded.scene, checked, job, rig) if overlay else None,
-            "rig": rig,
-            "report": checked.report,
-            "force": force,
-            "resume": resume,
-            "jobs": jobs or default_jobs(),
-            "onion": onion,
-            "results": checked.results,
-            "title": os.path.basename(scene),
-        }
-        if not quiet and sys.stderr.isatty():
-            with click.progressbar(
-                length=int(job.frames.shape[0]), label="rendering", file=sys.stderr
-            ) as bar:
-                result = run(loaded.scene, out_dir, job, progress=bar.update, **options)
-        else:
-            result = run(loaded.scene, out_dir, job, **options)
     except InbetweenError as err:
         _fail(err)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt:  # before the first render started (reading, checking)
         click.echo(
             f"interrupted: the frames finished so far are in {out_dir}; --resume completes them", err=True
         )
         sys.exit(130)
-    if not quiet:
-        for line in _table(checked.report) if checked.report.constraints else []:
+    finally:
+        if runner is not None:
+            runner.close()
+    if many and not quiet:
+        rows.sort(key=lambda r: scenes.index(r[0]))
+        for line in _scenes_table(rows):
             click.echo(line, err=True)
-        kept = f", {len(result.skipped)} up to date" if result.skipped else ""
+        frame_total = sum(r[1] for r in rows if r[2] is not None)
         click.echo(
-            f"wrote {_count(len(result.written), 'file')} for {_count(job.frames.shape[0], 'frame')} to {out_dir}{kept}",
+            f"wrote {_count(written, 'file')} for {_count(frame_total, 'frame')} of "
+            f"{_count(len(rows), 'scene')} to {out_dir}",
             err=True,
         )
-    sys.exit(_exit_code(checked.report, strict))
+    sys.exit(max(r[3] for r in rows))
+
+
+class _no_bar:
+    """A progress bar that shows nothing (quiet, or stderr is not a terminal)."""
+
+    def __enter__(self) -> _no_bar:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        return None
+
+    def update(self, n: int) -> None:
+        """Nothing to show."""
+
+
+def _scene_folders(scenes: tuple[str, ...], out_dir: str) -> list[tuple[str, str]]:
+    """Each scene's folder, ``DIR/<file name without extension>``; two scenes of one name exit 2."""
+    import os
+
+    seen: dict[str, str] = {}
+    out = []
+    for path in scenes:
+        name = os.path.splitext(os.path.basename(path))[0]
+        if name in seen:
+            click.echo(
+                f"error: {seen[name]} and {path} would both render into {os.path.join(out_dir, name)}: "
+                "rename one (a scene's folder is its file name without the extension)",
+                err=True,
+            )
+            sys.exit(EXIT_INPUT)
+        seen[name] = path
+        out.append((path, os.path.join(out_dir, name)))
+    return out
+
+
+def _scene_problem(path: str, err: InbetweenError | click.BadParameter) -> None:
+    """Print why one scene of several could not be rendered (the others go on)."""
+    if isinstance(err, SceneError):
+        for problem in err.problems:
+            click.echo(str(problem), err=True)
+    elif isinstance(err, click.BadParameter):
+        click.echo(f"error: {path}: {err.format_message()}", err=True)
+    else:
+        click.echo(f"error: {path}: {err}", err=True)
+
+
+def _scenes_table(rows: list[tuple[str, int, Any, int]]) -> list[str]:
+    """Summary of several scenes: a line each, with its frames, verdict counts and status."""
+    status = {EXIT_OK: "ok", EXIT_CONSTRAINT: "failed", EXIT_INPUT: "error"}
+    width = max(len("scene"), *(len(r[0]) for r in rows))
+    head = f"{'scene':<{width}}  {'frames':>6}  {'guaranteed':>10}  {'observed':>8}  {'violated':>8}  {'broken':>6}  status"
+    lines = [head]
+    for path, count, report, code in rows:
+        if report is None:
+            lines.append(
+                f"{path:<{width}}  {'-':>6}  {'-':>10}  {'-':>8}  {'-':>8}  {'-':>6}  {status[code]}"
+            )
+            continue
+        s = report.summary
+        lines.append(
+            f"{path:<{width}}  {count:>6}  {s.guaranteed:>10}  {s.observed:>8}  {s.violated:>8}  "
+            f"{s.broken_at_keys:>6}  {status[code]}"
+        )
+    return lines
+
+
+def _prepare_render(path: str, folder: str, settings: dict[str, Any]) -> dict[str, Any]:
+    """Read, plan and check one scene of a render: what :func:`pipeline.render` needs for it.
+
+    Raises
+    ------
+    InbetweenError
+        The scene cannot be read or its job is over the limits.
+    click.BadParameter
+        ``--frames`` selects none of its frames, or its shard has none.
+    """
+    import os
+
+    from .pipeline import check, overlay_plan, plan
+    from .scene.load import read_scene
+    from .timeline import compile_scene
+
+    frames, shard = settings["frames"], settings["shard_text"]
+    loaded = read_scene(path, limits=settings["limits"])
+    where = f"{path}: " if settings["many"] else ""
+    span = _frame_span(loaded.scene, settings["first"], settings["last"], frames, "rendering", where)
+    if span is None:
+        lo, hi = loaded.scene.timing.frames
+        raise click.BadParameter(
+            f"{frames!r} selects no frame of the scene's range {lo}:{hi}", param_hint="--frames"
+        )
+    job = plan(
+        loaded.scene,
+        settings["first"],
+        settings["last"],
+        settings["formats"],
+        settings["shard"],
+        settings["limits"],
+    )
+    if job.frames.shape[0] == 0:
+        raise click.BadParameter(
+            f"shard {shard} has no frames: there are fewer frames than shards", param_hint="--shard"
+        )
+    rig = compile_scene(loaded.scene)
+    checked = check(loaded.scene, path, job, settings["samples"], rig)
+    options: dict[str, Any] = {
+        **settings["options"],
+        "overlay": overlay_plan(loaded.scene, checked, job, rig) if settings["overlay"] else None,
+        "rig": rig,
+        "report": checked.report,
+        "results": checked.results,
+        "title": os.path.basename(path),
+    }
+    return {
+        "path": path,
+        "folder": folder,
+        "scene": loaded.scene,
+        "job": job,
+        "checked": checked,
+        "options": options,
+    }
 
 
 def _json_entry(
