@@ -74,6 +74,7 @@ def test_a_nose_touching_a_turning_snout() -> None:
     assert touch.max_residual < 0.05  # touching at the keys; between them the two still meet
     assert not touch.criteria["linear"].ok
     assert tangent.worst_key_residual < 1.0  # tangent at the keys (up to the Bézier circles' error)
+    assert tangent.tolerance == 2.0 and tangent.criteria["keys"].ok  # so a drawn contact holds at its keys
     assert tangent.max_residual > tangent.worst_key_residual  # between keys the nose cuts in: crossings
     assert r.verdict != "guaranteed"
 

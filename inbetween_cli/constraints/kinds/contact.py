@@ -23,7 +23,6 @@ import numpy as np
 from ...geom.basis import CurveBasis
 from ..criteria import Criterion
 from ..words import FIX_INEQUALITY
-from .angle import ANGLE_TOLERANCE
 from .base import Array, NoParams, Part, expands, register
 
 if TYPE_CHECKING:
@@ -136,6 +135,10 @@ class ContactPart(Part[NoParams]):
         )
 
 
+#: Default tolerance of a contact's tangent part, in degrees (see its ``default_tolerance``).
+CONTACT_ANGLE_TOLERANCE = 2.0
+
+
 @register
 @dataclass(frozen=True, kw_only=True)
 class ContactTangentPart(ContactPart):
@@ -147,8 +150,16 @@ class ContactTangentPart(ContactPart):
 
     @classmethod
     def default_tolerance(cls, point_tolerance: float) -> float:
-        """The angle kind's tolerance."""
-        return ANGLE_TOLERANCE
+        """Two degrees: where two curves touch, the tangent there is known only coarsely.
+
+        Two curves touching tangentially have closest points that slide along them: a
+        shape difference ``ε`` moves the contact by about ``sqrt(ε / κ)`` (``κ`` the
+        curvature), so the tangents at the closest points agree only to about ``sqrt(ε κ)``
+        radians. Two cubic Bézier circles (radius 25 and 80, radial error 0.027 %) touching
+        exactly meet at 0.86°; the angle kind's 6e-05° would call every drawn contact broken
+        at its keys. Two degrees is below what the eye sees at a contact.
+        """
+        return CONTACT_ANGLE_TOLERANCE
 
     def residual(self, ev: Evaluator, idx: slice | Array, params: NoParams) -> Array:
         """The angle between the tangents at the closest points, as lines (0..90°); shape (m,)."""
