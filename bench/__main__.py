@@ -277,6 +277,80 @@ def startup(repeat: int) -> float:
     return best(lambda: subprocess.run([exe, "--help"], check=True, stdout=subprocess.DEVNULL), repeat)
 
 
+#: Targets of issue 15: 2 Dask workers against 1 on the film case (PNG).
+DASK_RATIO = 1.7
+
+
+def dask_workers(film: Case, repeat: int) -> tuple[float, float] | None:
+    """Best times of the film case (PNG) on a LocalCluster of 1 and of 2 worker processes, in turns.
+
+    ``None`` without the dask extra. Each cluster is started once, before the
+    timing; the scene is scattered in every render, as in ``--executor dask``.
+    """
+    try:
+        from distributed import LocalCluster
+    except ImportError:
+        return None
+    from inbetween_cli.executors import DaskExecutor
+
+    scene = film.scene()
+    rig = compile_scene(scene)
+    job = pipeline.plan(scene, formats=("png",))
+    options = {"threads_per_worker": 1, "processes": True, "host": "127.0.0.1", "dashboard_address": None}
+    with LocalCluster(n_workers=1, **options) as one, LocalCluster(n_workers=2, **options) as two:
+        executors = [DaskExecutor.connect(c.scheduler_address) for c in (one, two)]
+        try:
+
+            def on(executor: DaskExecutor) -> Callable[[], None]:
+                def once() -> None:
+                    folder = tempfile.mkdtemp(prefix="inbetween-bench-")
+                    try:
+                        pipeline.render(scene, folder, job, rig=rig, executor=executor)
+                    finally:
+                        shutil.rmtree(folder, ignore_errors=True)
+
+                return once
+
+            on(executors[1])()  # warm: the workers import the renderer
+            on(executors[0])()
+            return side_by_side(on(executors[0]), on(executors[1]), repeat)
+        finally:
+            for executor in executors:
+                executor.close()
+
+
+def samples_commands(repeat: int) -> tuple[float, float, int]:
+    """Best times of rendering every sample: one ``inbetween`` command for all, one command each (SVG)."""
+    root = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "samples")
+    scenes = sorted(os.path.join(root, n) for n in os.listdir(root) if n.endswith((".yaml", ".json")))
+    exe = shutil.which("inbetween", path=os.path.dirname(sys.executable)) or "inbetween"
+
+    def run(args: list[str]) -> None:
+        done = subprocess.run(
+            [exe, *args, "--format", "svg", "-q", "--jobs", "1", "--force"], capture_output=True
+        )
+        if done.returncode not in (0, 1):
+            raise RuntimeError(f"inbetween {' '.join(args)} exited {done.returncode}: {done.stderr!r}")
+
+    def together() -> None:
+        folder = tempfile.mkdtemp(prefix="inbetween-bench-")
+        try:
+            run([*scenes, "-o", folder])
+        finally:
+            shutil.rmtree(folder, ignore_errors=True)
+
+    def each() -> None:
+        folder = tempfile.mkdtemp(prefix="inbetween-bench-")
+        try:
+            for scene in scenes:
+                run([scene, "-o", os.path.join(folder, os.path.splitext(os.path.basename(scene))[0])])
+        finally:
+            shutil.rmtree(folder, ignore_errors=True)
+
+    one, many = side_by_side(together, each, repeat)
+    return one, many, len(scenes)
+
+
 #: Target of issue 8: a YAML scene loads in at most this many times the JSON time.
 YAML_RATIO = 1.5
 
@@ -389,6 +463,22 @@ def main(argv: list[str] | None = None) -> int:
         f"== workers, film case PNG, in turns: --jobs 1 {film.frames / one:.1f} frames/s, --jobs 2 {film.frames / two:.1f}"
     )
     print(f"  speed-up of 2 workers over 1: {one / two:.2f}×\n")
+    on_dask = dask_workers(film, repeat)
+    if on_dask is None:
+        print("== Dask workers: skipped (pip install 'inbetween[dask]')\n")
+    else:
+        d1, d2 = on_dask
+        fps["film", "dask ratio"] = d1 / d2
+        print(
+            f"== Dask LocalCluster, film case PNG, in turns: 1 worker {film.frames / d1:.1f} frames/s, "
+            f"2 workers {film.frames / d2:.1f}"
+        )
+        print(f"  speed-up of 2 Dask workers over 1: {d1 / d2:.2f}×\n")
+    together, each, count = samples_commands(repeat)
+    print(
+        f"== the {count} samples (SVG), in turns: one command {together:.2f} s, {count} commands {each:.2f} s"
+    )
+    print(f"  one command for all: {each / together:.2f}× faster\n")
     film_frames = list(FrameBuilder(film_scene, compile_scene(film_scene)).frames(*_film_job(film_scene)))
     print("== rasterisers on the film case (png.raster alone, one thread, in turns)")
     from inbetween_cli.render import raster
@@ -491,6 +581,14 @@ def main(argv: list[str] | None = None) -> int:
             load_yaml / load_json <= YAML_RATIO,
         ),
     ]
+    if ("film", "dask ratio") in fps:
+        checks.append(
+            (
+                f"2 Dask workers ≥ {DASK_RATIO:g}× 1 worker (film, PNG)",
+                fps["film", "dask ratio"],
+                fps["film", "dask ratio"] >= DASK_RATIO,
+            )
+        )
     for name, value, ok in checks:
         print(f"  {verdict(ok)}  {name:<60} measured {value:.3g}")
     print(f"\n{load()}; the run took {time.perf_counter() - began:.0f} s")
