@@ -717,8 +717,8 @@ def parse(
     return _parse_yaml(text, max_nodes, max_depth, parser)
 
 
-#: Bytes that :func:`_json_bounds` deletes: all but brackets, braces, quotes and backslashes.
-_JSON_NOT_NESTING = bytes(sorted(set(range(256)) - set(b'[]{}"\\')))
+#: Bytes that :func:`_json_bounds` deletes: all but commas, brackets, braces, quotes, backslashes.
+_JSON_NOT_NESTING = bytes(sorted(set(range(256)) - set(b',[]{}"\\')))
 _BRACES_AS_BRACKETS = bytes.maketrans(b"{}", b"[]")
 
 
@@ -734,10 +734,11 @@ def _json_bounds(text: str) -> tuple[int, int]:
     not the mapping keys; a value's depth is the number of containers around it.
     """
     raw = text.encode("utf-8", "surrogatepass")
-    values = 1 + raw.count(b",") + raw.count(b"[") + raw.count(b"{")
     if b"\\" in raw:  # escapes are only inside strings: drop them, so quotes delimit strings
         raw = raw.replace(b"\\\\", b"").replace(b'\\"', b"")
-    nesting = b"".join(raw.translate(_BRACES_AS_BRACKETS, _JSON_NOT_NESTING).split(b'"')[::2])
+    kept = raw.translate(_BRACES_AS_BRACKETS, _JSON_NOT_NESTING)
+    values = 1 + kept.count(b",") + kept.count(b"[")  # those inside strings too: still a bound
+    nesting = b"".join(kept.translate(None, b",\\").split(b'"')[::2])
     levels = 0
     while nesting:
         nesting = nesting.replace(b"[]", b"")
