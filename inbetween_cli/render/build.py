@@ -71,14 +71,14 @@ class StyleTrack:
 
     Attributes
     ----------
-    times : ndarray, shape (K,) or (K + 1,)
-        The key times; for a cyclic curve then ``t_0 + period``, where the first key's
-        style is repeated in every array below.
-    stroke, fill : ndarray, shape (K, 4)
+    times : ndarray, shape (J,)
+        The ``K`` key times (``J = K``); for a cyclic curve then ``t_0 + period``
+        (``J = K + 1``), where the first key's style is repeated in every field below.
+    stroke, fill : ndarray, shape (J, 4)
         RGBA of each key (zeros where ``none``).
-    stroke_none, fill_none : ndarray of bool, shape (K,)
-    width, opacity : ndarray, shape (K,)
-    caps, joins : tuple of str, length K
+    stroke_none, fill_none : ndarray of bool, shape (J,)
+    width, opacity : ndarray, shape (J,)
+    caps, joins : tuple of str, length J
     period : float or None
         The cycle length of a cyclic curve, else ``None`` (held ends).
     """
