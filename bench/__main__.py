@@ -296,7 +296,12 @@ def dask_workers(film: Case, repeat: int) -> tuple[float, float] | None:
     scene = film.scene()
     rig = compile_scene(scene)
     job = pipeline.plan(scene, formats=("png",))
-    options = {"threads_per_worker": 1, "processes": True, "host": "127.0.0.1", "dashboard_address": None}
+    options = {
+        "threads_per_worker": 1,
+        "processes": True,
+        "host": "127.0.0.1",
+        "dashboard_address": "127.0.0.1:0",
+    }
     with LocalCluster(n_workers=1, **options) as one, LocalCluster(n_workers=2, **options) as two:
         executors = [DaskExecutor.connect(c.scheduler_address) for c in (one, two)]
         try:
