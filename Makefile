@@ -72,8 +72,7 @@ docs-images: $(RUN_STAMP)
 	$(BIN)/inbetween sheet samples/mickey-b1.yaml -o docs/images/mickey-b1-sheet.png --overlay --every 12 --cols 5 --cell-width 200 --force -q
 
 # the cheap checks first, the suite last (it also fails on stale samples and schemas)
-# TODO: lint types schemas-check samples-check test
-check: lint schemas-check samples-check test
+check: lint types schemas-check samples-check test
 
 bench: $(DEV_STAMP)
 	$(BIN)/python -m bench $(ARGS)

@@ -270,9 +270,9 @@ def _gap_squared(
     gap[: a.coef.shape[0]] += a.coef
     gap[: b.coef.shape[0]] -= mapped(matrix, b.coef)
     gap[0] -= offset
-    q = np.zeros(1)
+    q: Array = np.zeros(1)
     for d in range(gap.shape[1]):
-        q = C.chebadd(q, C.chebmul(gap[:, d], gap[:, d]))
+        q = np.asarray(C.chebadd(q, C.chebmul(gap[:, d], gap[:, d])), dtype=np.float64)
     return Chebyshev(q, domain=[a.lo, a.hi])
 
 

@@ -137,6 +137,7 @@ class Checker(Evaluator):
                 max_res, worst_t = d.top, float(self.detect[d.at])
                 if worst_t not in drawn:
                     between = worst_t
+            bound: Bound | None
             if all(c.ok for c in crits.values()):
                 # The theorem makes the residual identically 0 on the whole range: what is
                 # measured is round-off, and the bound is exact without its polynomials

@@ -40,7 +40,8 @@ NEWTON_STEPS = 12
 def _eval(basis: CurveBasis, cvs: Array, u: float) -> tuple[Array, Array, Array]:
     """Point, first and second derivative of a curve at ``u``; each shape (dim,)."""
     uu = np.array([u])
-    return tuple(basis.at(uu, k)[0] @ cvs for k in (0, 1, 2))  # type: ignore[return-value]
+    p, d1, d2 = (basis.at(uu, k)[0] @ cvs for k in (0, 1, 2))
+    return p, d1, d2
 
 
 def _clamp(basis: CurveBasis, u: float) -> float:
