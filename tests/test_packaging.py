@@ -62,7 +62,7 @@ def test_demo_installs_what_rendering_needs_and_test_adds_the_tools() -> None:
     assert any(line.endswith("pip install --quiet -e .") for line in demo)
     assert not [line for line in demo if "[dev]" in line or "pytest" in line]
     test = dry_run("test")
-    assert any(line.endswith("pip install --quiet -e '.[dev]'") for line in test)
+    assert any(line.endswith("pip install --quiet -e '.[dev,video,mesh,fast]'") for line in test)
     assert test[-1] == ".venv/bin/python -m pytest"
 
 
