@@ -62,7 +62,10 @@ def test_demo_installs_what_rendering_needs_and_test_adds_the_tools() -> None:
     assert any(line.endswith("pip install --quiet -e .") for line in demo)
     assert not [line for line in demo if "[dev]" in line or "pytest" in line]
     test = dry_run("test")
-    assert any(line.endswith("pip install --quiet -e '.[dev,video,mesh,fast]'") for line in test)
+    (extras,) = [line.split("'.[")[1].rstrip("]'") for line in test if "pip install --quiet -e '.[" in line]
+    assert {"dev", "video", "mesh", "fast"} <= set(
+        extras.split(",")
+    )  # the tests of every optional format run
     assert test[-1] == ".venv/bin/python -m pytest"
 
 
