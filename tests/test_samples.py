@@ -54,7 +54,6 @@ EXPECTED: dict[str, dict[str, str]] = {
     "gallery.yaml": {},
     "walk-cycle.json": {},
     "lantern-cycle.yaml": {"tassel-on-lantern": "guaranteed"},
-    "lantern-cycle.yaml": {"tassel-on-lantern": "guaranteed"},
     "vase.yaml": {},
     "branch-tube.yaml": {"branch-on-trunk": "guaranteed"},
 }
