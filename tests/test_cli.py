@@ -318,7 +318,10 @@ def test_bad_json_scene_writes_nothing(tmp_path: Path) -> None:
         (["--frames", "a:b"], "expected A:B, A: or :B with whole frame numbers"),
         (["--format", "png,tiff"], "'tiff': expected a comma list of svg, png, gif, apng, mp4, lottie, html"),
         (["--format", ""], "expected a comma list of svg, png, gif, apng, mp4, lottie, html"),
-        (["--format", "gif", "--shard", "1/2"], "cannot write gif for one shard: an animation needs every frame"),
+        (
+            ["--format", "gif", "--shard", "1/2"],
+            "cannot write gif for one shard: an animation needs every frame",
+        ),
         (["--bogus"], "No such option '--bogus'"),
     ],
 )
