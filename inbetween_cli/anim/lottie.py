@@ -24,12 +24,14 @@ of each subpath (to drop repeats). :meth:`LottieWriter.close` writes the JSON
 layer by layer, copying each layer's keys from the spill file in order. Memory is
 ``16 × curves × subpaths × drawings`` bytes of index (200 curves × 2,400 drawings:
 7.7 MB) and one frame, instead of the keys themselves (tens of bytes a vertex).
-Coordinates are written to 1/1000 unit, colours and opacities to 6 digits.
+Coordinates are written to 1/1000 unit, colours and opacities to 6 digits (colours
+rounded up, see :func:`channel`).
 """
 
 from __future__ import annotations
 
 import json
+import math
 import os
 from array import array
 from typing import Any
@@ -94,8 +96,19 @@ def subpaths(path: FramePath) -> list[bytes]:
     return [bezier(pts, path.kind, path.closed and i == len(runs) - 1) for i, pts in enumerate(runs)]
 
 
+def channel(v: int) -> str:
+    """Colour channel ``v`` (0-255) as a Lottie 0-1 number that reads back as ``v``.
+
+    ``v / 255`` rounded up at 6 decimals: lottie-web paints ``floor(c * 255)`` (and
+    other players round), and rounded to nearest, 125 of the 256 values fall just below
+    ``v`` (``#222222``, 34, would be painted 33). Rounded up, ``c * 255`` is within
+    0.0003 above ``v``, so floor and round both give ``v``.
+    """
+    return number(math.ceil(v / 255 * 1_000_000) / 1_000_000, 6)
+
+
 def _colour(c: RGBA) -> str:
-    return "[" + ",".join(number(v / 255, 6) for v in c[:3]) + ",1]"
+    return "[" + ",".join(channel(v) for v in c[:3]) + ",1]"
 
 
 def _static(value: str) -> str:
