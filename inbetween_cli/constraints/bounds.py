@@ -51,7 +51,7 @@ from numpy.polynomial import chebyshev as C
 from numpy.typing import NDArray
 
 from ..geom import polymax, polytime, shapes
-from ..geom.polytime import PolyFitError, TimePoly
+from ..geom.polytime import TimePoly
 from ..geom.trajectory import Track
 from ..timeline import Rig
 from .detect import detect
@@ -140,7 +140,10 @@ def candidates(rig: Rig, part: Part[Any], params: Any, span: tuple[float, float]
                 found += _derivative(rig, part, params.sigma, params.floor, a, b)
             else:
                 return None
-    except PolyFitError:
+    except ValueError:
+        # A fit that fails its check (PolyFitError), or a ratio whose denominator reaches 0
+        # inside a piece (a tangent that vanishes with a zero floor): no exact bound, and the
+        # caller falls back to the sampled maximum (exact false).
         return None
     return np.unique(np.clip(np.asarray(found, dtype=np.float64), lo, hi))
 

@@ -253,9 +253,15 @@ def test_samples_count_distinct_drawings_on_twos() -> None:
 
 
 def test_samples_find_what_the_drawings_miss() -> None:
-    """On 24s only the keys are drawn, where the area is exact; samples between see the shrink."""
+    """On 24s only the keys are drawn, where the area is exact; samples between see the shrink.
+
+    Without samples the exact bound (a polynomial maximum over continuous time) sees it too.
+    """
     data = mickey([{"kind": "area", "curve": "head"}], timing={"frames": [0, 48], "on": 24})
-    assert result(data, samples=0).verdict == "observed"
+    r0 = result(data, samples=0)
+    assert r0.verdict == "violated"
+    assert r0.parts[0].bound is not None and r0.parts[0].bound.exact
+    assert r0.parts[0].worst_key_residual < r0.parts[0].tolerance  # exact at the drawn keys
     r = result(data, samples=3)
     assert r.verdict == "violated"
     assert r.parts[0].worst_t in (12.0, 36.0)  # samples at 6, 12, 18 / 30, 36, 42

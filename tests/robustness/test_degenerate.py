@@ -400,14 +400,13 @@ def _circle(cx: float, cy: float, r: float) -> np.ndarray:
 
 
 def _aggdraw_direct(path: FramePath, width: int, height: int) -> np.ndarray:
-    import aggdraw
+    """The path drawn by the aggdraw backend straight, without the clipping of ``png.raster``."""
+    from inbetween_cli.render.raster import aggdraw_backend
 
-    canvas = aggdraw.Draw("RGB", (width, height), (255, 255, 255))
-    canvas.setantialias(True)
-    style = path.style
-    args = [aggdraw.Pen(style.stroke[:3], style.width, 255), aggdraw.Brush(style.fill[:3], 255)]  # type: ignore[index]
-    canvas.path(png._path(path), *args)
-    return np.frombuffer(canvas.tobytes(), np.uint8).astype(int)
+    canvas = aggdraw_backend.Canvas(width, height, "RGB", (255, 255, 255, 255))
+    native = canvas.path(path.points, path.kind, path.moves, path.closed)
+    canvas.draw(native, path.style.fill, path.style.stroke, path.style.width)
+    return np.frombuffer(canvas.pixels(), np.uint8).astype(int)
 
 
 def test_clipping_far_geometry_changes_nothing_on_the_canvas() -> None:
@@ -423,7 +422,7 @@ def test_clipping_far_geometry_changes_nothing_on_the_canvas() -> None:
         path = FramePath(
             "c", "cubic", pts, True, PathStyle((0, 0, 0, 255), float(rng.uniform(0.5, 5)), (200, 30, 30, 255))
         )
-        pixels, _ = png.raster(Frame(0, width, height, (255, 255, 255, 255), (path,)))
+        pixels, _ = png.raster(Frame(0, width, height, (255, 255, 255, 255), (path,)), backend="aggdraw")
         drawn = np.frombuffer(pixels, np.uint8).astype(int)
         diff = np.abs(drawn - _aggdraw_direct(path, width, height))
         assert int((diff > 24).sum()) <= 3, "clipping changed the canvas"

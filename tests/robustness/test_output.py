@@ -383,8 +383,8 @@ def test_resume_renders_only_what_is_missing_or_changed(tiny: Path, tmp_path: Pa
     stamps = {p.name: p.stat().st_mtime_ns for p in frame_files(out)}
     result = invoke("render", tiny, "-o", out, "--jobs", "1", "--resume")
     assert result.exit_code == 0
-    assert "wrote 4 files for 10 frames" in result.stderr  # frame 4's two files + the reports
-    assert "18 up to date" in result.stderr
+    assert "wrote 3 files for 10 frames" in result.stderr  # frame 4's PNG + the reports
+    assert "19 up to date" in result.stderr  # frame 4's SVG too: only missing files are written
     for p in frame_files(out):
         if p.name.startswith("frame_0004"):
             continue
@@ -511,9 +511,9 @@ def test_disk_full_and_no_permission(
     monkeypatch.undo()  # space freed, permission given
     resumed = invoke("render", tiny, "-o", out, "--jobs", "1", "--resume")
     assert resumed.exit_code == 0, resumed.stderr
-    # frames 0 and 1 are complete; frame 2 lacks its PNG, so it is drawn again (same bytes)
-    assert ("wrote 18 files for 10 frames" in resumed.stderr) == recorded
-    assert ("4 up to date" in resumed.stderr) == recorded
+    # frames 0 and 1 and frame 2's SVG are complete; only the files missing are written
+    assert ("wrote 17 files for 10 frames" in resumed.stderr) == recorded
+    assert ("5 up to date" in resumed.stderr) == recorded
     assert len(frame_files(out)) == 20
     for name, data in before.items():
         assert (out / name).read_bytes() == data
