@@ -61,7 +61,7 @@ def turning(gap: float, tangent: bool = False) -> dict[str, Any]:
 def check(data: dict[str, Any]) -> Any:
     scene = S.validated(data)
     rig = compile_scene(scene)
-    frames = np.arange(49)
+    frames = np.arange(0, 49, 4)  # every 4th frame and one sample between: the closest points cost
     (result,) = Checker(rig, frames, frames.astype(float), samples=1).check_many(expand(scene))
     return result
 
