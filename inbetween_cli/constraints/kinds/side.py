@@ -20,13 +20,10 @@ from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
-from ...geom.bezier import flatten
-from ..criteria import Criterion
-from ..words import FIX_INEQUALITY
-from .base import Array, NoParams, Part, expands, register
+from .base import Array, expands, register
+from .inclusion import OutlinePart, expand_outline
 
 if TYPE_CHECKING:
-    from ..evaluate import Evaluator
     from ..parts import Builder
 
 #: Points sampled per segment of the curve.
@@ -71,50 +68,22 @@ def vertical_depth(points: Array, polyline: Array, above: bool) -> float:
 
 
 @dataclass(frozen=True, kw_only=True)
-class SidePart(Part[NoParams]):
+class SidePart(OutlinePart):
     """``curve`` stays above (or below) ``of``, measured vertically."""
 
-    unit = "px"
     above: ClassVar[bool]
-    curve: str
-    of: str
+    samples = SIDE_SAMPLES
+    flatness = FLATNESS
+    polygon = False
 
     @property
-    def curves(self) -> tuple[str, ...]:
-        """The curve and ``of``, without repeats."""
-        return tuple(dict.fromkeys((self.curve, self.of)))
+    def noun(self) -> str:  # type: ignore[override]  # the kind's own name: "above", "below"
+        """The kind's name."""
+        return self.kind
 
-    @classmethod
-    def default_tolerance(cls, point_tolerance: float) -> float:
-        """The scene's point tolerance."""
-        return point_tolerance
-
-    def params(self, ev: Evaluator) -> NoParams:
-        """Nothing is inferred."""
-        return NoParams()
-
-    def residual(self, ev: Evaluator, idx: slice | Array, params: NoParams) -> Array:
-        """Vertical penetration depth at each time; shape (m,)."""
-        basis = ev.rig.curves[self.curve].basis
-        u = np.linspace(0.0, basis.segments, basis.segments * SIDE_SAMPLES + 1)
-        pts = np.einsum("qn,mnd->mqd", basis.at(u), ev.cvs_at(self.curve, idx)[..., :2])
-        of_rig = ev.rig.curves[self.of]
-        pieces = np.einsum("rn,mnd->mrd", of_rig.basis.bezier_pieces, ev.cvs_at(self.of, idx)[..., :2])
-        d1 = of_rig.basis.degree + 1
-        out = np.empty(pts.shape[0])
-        for i in range(pts.shape[0]):
-            polyline = flatten(pieces[i].reshape(-1, d1, 2), FLATNESS)
-            out[i] = vertical_depth(pts[i], polyline, self.above)
-        return out
-
-    def linear(self, ev: Evaluator, params: NoParams) -> Criterion:
-        """Never: an inequality."""
-        return Criterion(
-            False,
-            f"{self.kind} is an inequality over every point of the curve, not a linear map "
-            '(docs/theory.md, "What is not a linear map")',
-            FIX_INEQUALITY,
-        )
+    def depth(self, points: Array, outline: Array) -> float:
+        """Vertical penetration depth (:func:`vertical_depth`)."""
+        return vertical_depth(points, outline, self.above)
 
 
 @register
@@ -136,7 +105,5 @@ class BelowPart(SidePart):
 
 
 @expands("above", "below")
-def _side(builder: Builder, c: Any) -> list[SidePart]:
-    cls = AbovePart if c.kind == "above" else BelowPart
-    tol = builder.tol(cls, c.tolerance, cls.unit)
-    return [cls(label=f"{c.kind}: {c.curve} {c.kind} {c.of}", tolerance=tol, curve=c.curve, of=c.of)]
+def _side(builder: Builder, c: Any) -> list[OutlinePart]:
+    return expand_outline(builder, c, {"above": AbovePart, "below": BelowPart})
