@@ -7,6 +7,8 @@ Reasons say what holds or fails and what to act on. The reasons of a kind's own
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
 
 from ..geom.trajectory import Track
 from ..scene.model import SegmentParam
@@ -126,28 +128,58 @@ def different_weights(reasons: list[str], diff: float, support: str) -> str:
     return "; ".join(shown) + f" (support: {support})"
 
 
-def track_differences(a: str, ta: Track, b: str, tb: Track) -> list[str]:
-    """Why two tracks differ, in words a user can act on."""
+@dataclass(frozen=True)
+class TrackDifference:
+    """One way two tracks differ: ``what`` is method, ends, period, key (``a_has``) or a parameter name."""
+
+    what: str
+    t: float = 0.0
+    a_value: Any = None
+    b_value: Any = None
+    a_has: bool = False
+
+
+PARAMETERS = ("tension", "continuity", "bias", "ease_in", "ease_out")
+
+
+def differences(ta: Track, tb: Track) -> list[TrackDifference]:
+    """Every difference between two tracks, in the order the words give them."""
     out = []
     if ta.method != tb.method:
-        out.append(f"{a} uses {ta.method}, {b} uses {tb.method}")
+        out.append(TrackDifference("method", a_value=ta.method, b_value=tb.method))
     if ta.ends != tb.ends:
-        out.append(f"{a} has {ta.ends} ends, {b} has {tb.ends} ends")
+        out.append(TrackDifference("ends", a_value=ta.ends, b_value=tb.ends))
     elif ta.period != tb.period:
-        out.append(f"{a} loops every {ta.period:g} frames, {b} every {tb.period:g}")
+        out.append(TrackDifference("period", a_value=ta.period, b_value=tb.period))
     sa, sb = set(ta.times), set(tb.times)
-    for t in sorted(sa - sb):
-        out.append(f"{a} has a key at t={t:g} that {b} lacks")
-    for t in sorted(sb - sa):
-        out.append(f"{b} has a key at t={t:g} that {a} lacks")
-    for name in ("tension", "continuity", "bias", "ease_in", "ease_out"):
+    out += [TrackDifference("key", t, a_has=True) for t in sorted(sa - sb)]
+    out += [TrackDifference("key", t, a_has=False) for t in sorted(sb - sa)]
+    for name in PARAMETERS:
         pa, pb = ta.param(name), tb.param(name)
         for t in sorted(sa & sb):
             va, vb = pa[ta.times.index(t)], pb[tb.times.index(t)]
             if va != vb:
-                out.append(
-                    f"{a} and {b} have different {name.replace('_', '-')} at t={t:g} ({va:g} vs {vb:g})"
-                )
+                out.append(TrackDifference(name, t, va, vb))
+    return out
+
+
+def track_differences(a: str, ta: Track, b: str, tb: Track) -> list[str]:
+    """Why two tracks differ, in words a user can act on."""
+    out = []
+    for d in differences(ta, tb):
+        if d.what == "method":
+            out.append(f"{a} uses {d.a_value}, {b} uses {d.b_value}")
+        elif d.what == "ends":
+            out.append(f"{a} has {d.a_value} ends, {b} has {d.b_value} ends")
+        elif d.what == "period":
+            out.append(f"{a} loops every {d.a_value:g} frames, {b} every {d.b_value:g}")
+        elif d.what == "key":
+            has, lacks = (a, b) if d.a_has else (b, a)
+            out.append(f"{has} has a key at t={d.t:g} that {lacks} lacks")
+        else:
+            out.append(
+                f"{a} and {b} have different {d.what.replace('_', '-')} at t={d.t:g} ({d.a_value:g} vs {d.b_value:g})"
+            )
     return out
 
 
@@ -228,27 +260,26 @@ def conformity_fixes(
     that fails it is the one to change).
     """
     out = []
-    if ta.method != tb.method:
-        bad_a, bad_b = superposition(ta) > 1e-9, superposition(tb) > 1e-9
-        if bad_a and not bad_b:
-            out.append(f"use {tb.method} for both ({a} uses {ta.method})")
-        elif bad_b and not bad_a:
-            out.append(f"use {ta.method} for both ({b} uses {tb.method})")
-        elif bad_a and bad_b:
-            out.append(f"use tcb for both ({a} uses {ta.method}, {b} uses {tb.method})")
+    for d in differences(ta, tb):
+        if d.what == "method":
+            bad_a, bad_b = superposition(ta) > 1e-9, superposition(tb) > 1e-9
+            if bad_a and not bad_b:
+                out.append(f"use {tb.method} for both ({a} uses {ta.method})")
+            elif bad_b and not bad_a:
+                out.append(f"use {ta.method} for both ({b} uses {tb.method})")
+            elif bad_a and bad_b:
+                out.append(f"use tcb for both ({a} uses {ta.method}, {b} uses {tb.method})")
+            else:
+                out.append(f"use {tb.method} for both ({a} uses {ta.method})")
+        elif d.what == "ends":
+            out.append(f"use {tb.ends} ends for both ({a} has {ta.ends} ends)")
+        elif d.what == "period":
+            out.append(f"use period: {tb.period:g} for both ({a} loops every {ta.period:g} frames)")
+        elif d.what == "key":
+            lacks = b if d.a_has else a
+            out.append(
+                f"add a key to {lacks} at {at_t(d.t)} (`inbetween fix` inserts {lacks}'s own drawing there)"
+            )
         else:
-            out.append(f"use {tb.method} for both ({a} uses {ta.method})")
-    if ta.ends != tb.ends:
-        out.append(f"use {tb.ends} ends for both ({a} has {ta.ends} ends)")
-    sa, sb = set(ta.times), set(tb.times)
-    for t in sorted(sa - sb):
-        out.append(f"add a key to {b} at {at_t(t)} (`inbetween fix` inserts {b}'s own drawing there)")
-    for t in sorted(sb - sa):
-        out.append(f"add a key to {a} at {at_t(t)} (`inbetween fix` inserts {a}'s own drawing there)")
-    for name in ("tension", "continuity", "bias", "ease_in", "ease_out"):
-        pa, pb = ta.param(name), tb.param(name)
-        for t in sorted(sa & sb):
-            va, vb = pa[ta.times.index(t)], pb[tb.times.index(t)]
-            if va != vb:
-                out.append(f"set {name} {vb:g} on {a}'s key at {at_t(t)}, or {va:g} on {b}'s")
+            out.append(f"set {d.what} {d.b_value:g} on {a}'s key at {at_t(d.t)}, or {d.a_value:g} on {b}'s")
     return out

@@ -223,3 +223,22 @@ def test_a_cyclic_track_needs_a_period_longer_than_its_keys():
         Track((0.0, 1.0), "tcb", "natural", period=24.0)
     # the period is part of the track: different cycles are different tracks
     assert cyclic("tcb") != cyclic("tcb", period=PERIOD + 1)
+
+
+def test_conformity_words_and_fixes_come_from_one_walk_over_the_differences() -> None:
+    """A period mismatch has its reason and its fix; every reason has a fix."""
+    from inbetween_cli.constraints.words import conformity_fixes, differences, track_differences
+
+    a, b = cyclic("tcb", period=PERIOD), cyclic("tcb", period=PERIOD + 6)
+    assert [d.what for d in differences(a, b)] == ["period"]
+    assert track_differences("tail", a, "body", b) == [
+        f"tail loops every {PERIOD:g} frames, body every {PERIOD + 6:g}"
+    ]
+    assert conformity_fixes("tail", a, "body", b, lambda t: 0.0) == [
+        f"use period: {PERIOD + 6:g} for both (tail loops every {PERIOD:g} frames)"
+    ]
+    c = cyclic("tcb", params=False)
+    diffs = differences(a, c)
+    assert diffs and len(track_differences("a", a, "c", c)) == len(
+        conformity_fixes("a", a, "c", c, lambda t: 0.0)
+    )
