@@ -20,6 +20,41 @@ from inbetween_cli.cli import main
 os.environ.setdefault("INBETWEEN_NO_FSYNC", "1")
 
 
+#: A small scene of two curves (an open cubic and a filled closed polyline), frames 0..8.
+TWO_CURVES = """\
+inbetween: 1
+canvas: {width: 64, height: 48, background: "#ffffff"}
+timing: {frames: [0, 8]}
+curves:
+  arc:
+    style: {stroke: "#222222", width: 2}
+    keys:
+      - {t: 0, cvs: [[4, 40], [10, 10], [30, 10], [36, 40]]}
+      - {t: 4, cvs: [[6, 38], [14, 6], [34, 12], [40, 38]]}
+      - {t: 8, cvs: [[8, 40], [18, 10], [38, 10], [44, 40]]}
+  box:
+    basis: polyline
+    closed: true
+    style: {stroke: none, fill: "#3366cc"}
+    keys:
+      - {t: 0, cvs: [[50, 5], [60, 5], [60, 15]]}
+      - {t: 8, cvs: [[48, 5], [58, 5], [58, 15]]}
+"""
+
+#: One open cubic over frames 0..9: ten quick frames for the output-folder tests.
+ONE_ARC = """\
+inbetween: 1
+canvas: {width: 64, height: 48, background: "#ffffff"}
+timing: {frames: [0, 9]}
+curves:
+  arc:
+    style: {stroke: "#222222", width: 2}
+    keys:
+      - {t: 0, cvs: [[4, 40], [10, 10], [30, 10], [36, 40]]}
+      - {t: 9, cvs: [[8, 40], [18, 10], [38, 10], [44, 40]]}
+"""
+
+
 def invoke(*args: str | Path) -> Result:
     """Run ``inbetween ARGS...`` in-process with click's CliRunner (stdout and stderr apart).
 

@@ -24,7 +24,7 @@ from inbetween_cli.cli import main
 from inbetween_cli.pipeline import frame_name
 from inbetween_cli.scene.load import read_scene
 from inbetween_cli.scene.source import parse
-from tests.conftest import invoke
+from tests.conftest import TWO_CURVES, invoke
 
 ROOT = Path(__file__).resolve().parent.parent
 SAMPLES = sorted([*ROOT.glob("samples/*.yaml"), *ROOT.glob("samples/*.json")])
@@ -35,25 +35,7 @@ NUM = r"(?:0|-?(?:0\.\d{0,2}[1-9]|[1-9]\d*(?:\.\d{0,2}[1-9])?))"
 PAIR = rf"{NUM} {NUM}"
 PATH_DATA = re.compile(rf"M{PAIR}(?:C{PAIR} {PAIR} {PAIR}|L{PAIR})*Z?")
 
-TINY = """\
-inbetween: 1
-canvas: {width: 64, height: 48, background: "#ffffff"}
-timing: {frames: [0, 8]}
-curves:
-  arc:
-    style: {stroke: "#222222", width: 2}
-    keys:
-      - {t: 0, cvs: [[4, 40], [10, 10], [30, 10], [36, 40]]}
-      - {t: 4, cvs: [[6, 38], [14, 6], [34, 12], [40, 38]]}
-      - {t: 8, cvs: [[8, 40], [18, 10], [38, 10], [44, 40]]}
-  box:
-    basis: polyline
-    closed: true
-    style: {stroke: none, fill: "#3366cc"}
-    keys:
-      - {t: 0, cvs: [[50, 5], [60, 5], [60, 15]]}
-      - {t: 8, cvs: [[48, 5], [58, 5], [58, 15]]}
-"""
+TINY = TWO_CURVES
 
 
 def no_traceback(result: Result) -> None:

@@ -22,18 +22,9 @@ from click.testing import CliRunner
 from inbetween_cli.cli import main
 from inbetween_cli.errors import RenderError
 from inbetween_cli.outfolder import LOCK, MANIFEST, FolderLock
+from tests.conftest import ONE_ARC
 
-TINY = """\
-inbetween: 1
-canvas: {width: 64, height: 48, background: "#ffffff"}
-timing: {frames: [0, 9]}
-curves:
-  arc:
-    style: {stroke: "#222222", width: 2}
-    keys:
-      - {t: 0, cvs: [[4, 40], [10, 10], [30, 10], [36, 40]]}
-      - {t: 9, cvs: [[8, 40], [18, 10], [38, 10], [44, 40]]}
-"""
+TINY = ONE_ARC
 
 DRIVER = """\
 import os, sys, time

@@ -14,29 +14,12 @@ from PIL import Image
 
 from inbetween_cli.render.frame import Frame, FramePath, Marker, PathStyle
 from inbetween_cli.review import sheet
-from tests.conftest import invoke
+from tests.conftest import TWO_CURVES, invoke
 
-TINY = """\
-inbetween: 1
-canvas: {width: 64, height: 48, background: "#ffffff"}
-timing: {frames: [0, 8]}
-curves:
-  arc:
-    style: {stroke: "#222222", width: 2}
-    keys:
-      - {t: 0, cvs: [[4, 40], [10, 10], [30, 10], [36, 40]]}
-      - {t: 4, cvs: [[6, 38], [14, 6], [34, 12], [40, 38]]}
-      - {t: 8, cvs: [[8, 40], [18, 10], [38, 10], [44, 40]]}
-  box:
-    basis: polyline
-    closed: true
-    style: {stroke: none, fill: "#3366cc"}
-    keys:
-      - {t: 0, cvs: [[50, 5], [60, 5], [60, 15]]}
-      - {t: 8, cvs: [[48, 5], [58, 5], [58, 15]]}
-constraints:
-  - {name: ends, kind: attach, a: {curve: arc, at: start}, b: {curve: box, at: 0}}
-"""
+TINY = (
+    TWO_CURVES
+    + "constraints:\n  - {name: ends, kind: attach, a: {curve: arc, at: start}, b: {curve: box, at: 0}}\n"
+)
 KEYS = {0, 4, 8}
 
 

@@ -41,19 +41,9 @@ from PIL import Image
 
 from bench.stress import stress_scene
 from inbetween_cli.outfolder import LOCK, MANIFEST, atomic
-from tests.conftest import invoke
+from tests.conftest import ONE_ARC, invoke
 
-TINY = """\
-inbetween: 1
-canvas: {width: 64, height: 48, background: "#ffffff"}
-timing: {frames: [0, 9]}
-curves:
-  arc:
-    style: {stroke: "#222222", width: 2}
-    keys:
-      - {t: 0, cvs: [[4, 40], [10, 10], [30, 10], [36, 40]]}
-      - {t: 9, cvs: [[8, 40], [18, 10], [38, 10], [44, 40]]}
-"""
+TINY = ONE_ARC
 
 
 def render(scene: Path, out: Path, *more: str) -> Result:
