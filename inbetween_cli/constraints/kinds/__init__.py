@@ -8,7 +8,7 @@ from __future__ import annotations
 from . import angle, area, contact, derivative, distance, inclusion, point, side
 from .angle import AnglePart
 from .area import AreaPart
-from .base import PART_KINDS, SCENE_KINDS, NoParams, PairPart, Part, expands, register
+from .base import PART_KINDS, SCENE_KINDS, LinearMap, NoParams, PairPart, Part, expands, register
 from .contact import ContactPart, ContactTangentPart
 from .derivative import DerivativePart
 from .distance import DistancePart
@@ -29,6 +29,7 @@ __all__ = [
     "DistancePart",
     "InclusionPart",
     "InsidePart",
+    "LinearMap",
     "NoParams",
     "OutsidePart",
     "PairPart",

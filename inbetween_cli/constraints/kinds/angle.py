@@ -18,7 +18,7 @@ import numpy as np
 from ...geom import shapes
 from ..criteria import Criterion
 from ..words import at_t, fmt, primed
-from .base import RESTRICTED_NEAR, Array, PairPart, expands, register
+from .base import RESTRICTED_NEAR, Array, LinearMap, PairPart, expands, register
 from .tangent import tangent_floor, zero_tangent_note
 
 if TYPE_CHECKING:
@@ -119,6 +119,12 @@ class AnglePart(PairPart[AngleParams]):
             f"an angle is not a linear map, and its restricted form {form} fails at {at_t(ev.times[keys][worst])} (rotation or magnitude ratio changes; relative error {fmt(r[worst])})",
             FIX_ANGLE,
         )
+
+    def linear_map(self, ev: Evaluator, params: AngleParams) -> LinearMap | None:
+        """The restricted form ``a' − σ Rot(φ) b' = 0`` (2D)."""
+        if params.phi is None:
+            return None
+        return self.pair_map(ev, params.sigma * shapes.rotation(params.phi), None)
 
     def key_note(self, ev: Evaluator, idx: Array, params: AngleParams) -> str:
         """A zero tangent has no direction, so no angle."""

@@ -10,6 +10,8 @@ A *part* is a primitive constraint (docs/theory.md, "constraints"); its class (i
 - why it fails at a key, when it can say more than the number (:meth:`Part.key_note`);
 - where ``inbetween snap`` moves its ``a`` side (:meth:`Part.snappable`,
   :meth:`Part.prepare_snap`, :meth:`Part.snap_target`);
+- the linear map of the CVs it is, when it is one (:meth:`Part.linear_map`): what
+  ``--repair`` keeps exact while it moves a frame's CVs;
 - its words: its label, and the reasons of its ``linear`` criterion.
 
 The checker, detection, snap and the report ask the kind, never its name. A kind
@@ -40,6 +42,23 @@ Array = NDArray[np.float64]
 #: for snap to impose that form (making the part linear, hence guaranteed); farther
 #: away, snap only makes the value hold in each key.
 RESTRICTED_NEAR = 1e-2
+
+
+@dataclass(frozen=True, eq=False)
+class LinearMap:
+    """A part as an affine map of the CVs: ``Σ_i R_i X_i M_iᵀ = τ``.
+
+    Attributes
+    ----------
+    terms : tuple of (curve, R, M)
+        ``R`` shape (k, n) (basis rows on the curve's CVs ``X``, shape (n, dim)) and
+        ``M`` shape (dim, dim) (a coefficient on the coordinates, e.g. ``−σ Rot(φ)``).
+    offset : ndarray, shape (k, dim)
+        ``τ``; zero for a linear map.
+    """
+
+    terms: tuple[tuple[str, Array, Array], ...]
+    offset: Array
 
 
 @dataclass(frozen=True)
@@ -121,6 +140,14 @@ class Part(Generic[P]):
         """What the headline needs besides the residual (``A₀ = 1.23e+04 px²``), or ``""``."""
         return ""
 
+    def linear_map(self, ev: Evaluator, params: P) -> LinearMap | None:
+        """The affine map of the CVs the part is at fixed parameters, or ``None`` (not one).
+
+        Asked only of parts whose ``linear`` criterion holds: ``--repair`` moves CVs
+        inside the null space of these maps, so a guaranteed part stays exact.
+        """
+        return None
+
     # --- snap ---------------------------------------------------------------------------
 
     def snappable(self, rig: Rig) -> bool:
@@ -169,6 +196,22 @@ class PairPart(Part[P]):
     def snappable(self, rig: Rig) -> bool:
         """Linear kinds snap at fixed parameters (a moving one is no fixed map)."""
         return not self.moving
+
+    def pair_map(self, ev: Evaluator, matrix: Array | None, offset: Array | None) -> LinearMap | None:
+        """``a^(k) − M b^(k) = τ`` as a :class:`LinearMap` (``M`` identity, ``τ`` zero when ``None``).
+
+        ``None`` when a side moves (no fixed map).
+        """
+        if self.moving:
+            return None
+        a, b = self.a, self.b
+        basis_a, basis_b = ev.rig.curves[a.curve].basis, ev.rig.curves[b.curve].basis
+        dim = ev.rig.curves[a.curve].dim
+        row_a = basis_a.matrix(np.array([a.seg]), np.array([a.local]), self.order)
+        row_b = basis_b.matrix(np.array([b.seg]), np.array([b.local]), self.order)
+        m = np.eye(dim) if matrix is None else np.asarray(matrix, dtype=np.float64)
+        tau = np.zeros((1, dim)) if offset is None else np.asarray(offset, dtype=np.float64).reshape(1, dim)
+        return LinearMap(((a.curve, row_a, np.eye(dim)), (b.curve, row_b, -m)), tau)
 
     def snap_sides(self, rig: Rig, t: float) -> tuple[Array, Array]:
         """``(row, eb)`` at time ``t``: ``a``'s basis row (n,) and ``b``'s value (dim,)."""

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..criteria import Criterion
 from ..words import primed
-from .base import Array, PairPart, expands, mapped, register
+from .base import Array, LinearMap, PairPart, expands, mapped, register
 from .tangent import tangent_floor, zero_tangent_note
 
 if TYPE_CHECKING:
@@ -96,6 +96,12 @@ class DerivativePart(PairPart[DerivativeParams]):
         """Always a linear map ``A x = 0`` at fixed parameters."""
         what = "tangent equality" if self.order == 1 else f"equality of derivatives of order {self.order}"
         return Criterion(True, f"{what} at fixed parameters is a linear map of the CVs (A x = 0)")
+
+    def linear_map(self, ev: Evaluator, params: DerivativeParams) -> LinearMap | None:
+        """``a^(k) − σ M b^(k) = 0``."""
+        dim = ev.rig.curves[self.a.curve].dim
+        m = np.eye(dim) if self.matrix is None else np.array(self.matrix)
+        return self.pair_map(ev, params.sigma * m, None)
 
     def key_note(self, ev: Evaluator, idx: Array, params: DerivativeParams) -> str:
         """A zero derivative has no direction."""

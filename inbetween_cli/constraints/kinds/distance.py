@@ -15,7 +15,7 @@ import numpy as np
 
 from ..criteria import Criterion, affine
 from ..words import FIX_QUADRATIC, at_t, fmt
-from .base import RESTRICTED_NEAR, Array, PairPart, expands, register
+from .base import RESTRICTED_NEAR, Array, LinearMap, PairPart, expands, register
 
 if TYPE_CHECKING:
     from ...timeline import Rig
@@ -84,6 +84,10 @@ class DistancePart(PairPart[DistanceParams]):
             "keep a − b the same vector at every key (then `inbetween snap` makes it exact); otherwise it "
             + FIX_QUADRATIC,
         )
+
+    def linear_map(self, ev: Evaluator, params: DistanceParams) -> LinearMap | None:
+        """The restricted form ``a − b = τ``."""
+        return self.pair_map(ev, None, np.asarray(params.offset))
 
     def prepare_snap(self, ev: Evaluator, params: DistanceParams) -> DistanceSnap:
         """Whether every key is within :data:`RESTRICTED_NEAR` of ``a = b + τ``."""

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..criteria import Criterion, affine
-from .base import Array, NoParams, PairPart, expands, mapped, register
+from .base import Array, LinearMap, NoParams, PairPart, expands, mapped, register
 
 if TYPE_CHECKING:
     from ...timeline import Rig
@@ -75,6 +75,11 @@ class PointPart(PairPart[NoParams]):
         if self.offset is not None and any(v != 0 for v in self.offset):
             return affine(ev, self, "a transform with translation: an affine map A x = b, b ≠ 0")
         return Criterion(True, "point equality at fixed parameters is a linear map of the CVs (A x = 0)")
+
+    def linear_map(self, ev: Evaluator, params: NoParams) -> LinearMap | None:
+        """``a − M b = τ``."""
+        m = None if self.matrix is None else np.array(self.matrix)
+        return self.pair_map(ev, m, None if self.offset is None else np.array(self.offset))
 
     def snap_target(self, plan: object, rig: Rig, t: float) -> tuple[Array, Array]:
         """``a`` onto ``M b + τ``."""
