@@ -13,29 +13,19 @@ of a part is a polynomial too:
 Each side is computed at Chebyshev points of the piece from the weight polynomials
 (``X(t) = W(t) @ keys``) and interpolated (:func:`~inbetween_cli.geom.polytime.fit`,
 which checks the fit on more times); products are interpolated the same way at
-``2 d + 1`` points, which is exact for a product of degree ``2 d``. The residuals then
-come from polynomials whose extrema are exact (:mod:`~inbetween_cli.geom.polymax`):
+``2 d + 1`` points, which is exact for a product of degree ``2 d``
+(:func:`product`). The residuals then come from polynomials whose extrema are exact
+(:mod:`~inbetween_cli.geom.polymax`).
 
-point
-    ``|a − (M b + τ)| = √q``, ``q`` the squared gap: ``max √q = √max q``.
-distance
-    ``| |a − b| − δ |`` with ``|a − b| = √p``: on a piece ``√p`` takes every value of
-    ``[√min p, √max p]``, so the maximum is at one of those two ends.
-area
-    ``A(t)`` is quadratic in the CVs (Green's theorem, exact Gauss–Legendre, see
-    :func:`~inbetween_cli.geom.shapes.signed_area`): of degree ``2 d``, interpolated
-    from the exact area at ``2 d + 1`` times. ``| |A| − A₀ | / max(A₀, floor)`` is
-    largest at an end of the range of ``|A|`` on the piece.
-derivative
-    ``g/D`` with ``g = |a^(k) − σ M b^(k)|²`` and ``D = max(|a^(k)|², |σ M b^(k)|²,
-    floor²)``: the piece is cut where two of the three cross (real roots of their
-    differences), and on each part ``D`` is one polynomial: the maximum of the ratio
-    is at an end or a root of ``g' D − g D'``.
+Each kind gives its own bound (:meth:`~.kinds.base.Part.bound`): a kind whose residual
+comes from such polynomials says, per piece, where it can be largest (its *peaks*) and
+:func:`exact_bound` does the rest; this module names no kind and imports none. The
+point, distance, area and derivative kinds have exact bounds; angles, inclusion and
+contact do not (the default: ``None``). Any part with a curve on a nonlinear method
+(``clamped``) has none either: :func:`part_bound` returns ``None`` and the caller
+reports the sampled maximum with ``exact: false``.
 
 Before the first key and after the last, CVs hold: the pieces there are constants.
-Angles, inclusion and any part with a curve on a nonlinear method (``clamped``) have
-no exact bound here: :func:`part_bound` returns ``None`` and the caller reports the
-sampled maximum with ``exact: false``.
 """
 
 from __future__ import annotations
@@ -43,24 +33,28 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.polynomial import Chebyshev
-from numpy.polynomial import chebyshev as C
 from numpy.typing import NDArray
 
-from ..geom import polymax, polytime, shapes
+from ..geom import polymax, polytime
 from ..geom.polytime import TimePoly
 from ..geom.trajectory import Track
 from ..timeline import Rig
-from .detect import detect
 from .evaluate import Evaluator
-from .kinds import AreaPart, DerivativePart, DistancePart, Part, PointPart
-from .kinds.base import mapped
 from .where import Where
 
+if TYPE_CHECKING:
+    from .kinds.base import Part
+
 Array = NDArray[np.float64]
+
+#: Where a part's residual can be largest on one piece ``[lo, hi]`` (besides its ends):
+#: ``peaks(rig, lo, hi)``. May raise :class:`ValueError` (a fit that fails its check, a
+#: denominator that vanishes): the part then has no exact bound.
+Peaks = Callable[[Rig, float, float], list[float]]
 
 
 @dataclass(frozen=True)
@@ -85,10 +79,10 @@ INSIDE = 1e-12
 def part_bound(ev: Evaluator, part: Part[Any], params: Any, span: tuple[float, float]) -> Bound | None:
     """The exact bound of ``part`` over the times ``span = (t₀, t₁)``, or ``None`` when there is none.
 
-    The polynomials locate the times where the residual can be largest (per piece:
-    its ends and the exact extrema, see the module); the value is the part's own
-    :meth:`~.kinds.base.Part.residual` there, in its unit, so the bound is a value the
-    residual reaches and at least every sampled one.
+    The part's kind gives it (:meth:`~.kinds.base.Part.bound`), asked only when every
+    curve of the part is on a linear method (else the CVs are no polynomials in ``t``:
+    ``None``) and ``t₀ < t₁``. Over a single time the residual there is the bound, for
+    every kind.
 
     Parameters
     ----------
@@ -103,10 +97,29 @@ def part_bound(ev: Evaluator, part: Part[Any], params: Any, span: tuple[float, f
     Returns
     -------
     Bound or None
-        ``None`` for kinds without polynomial residuals (angle, inside, outside), for
-        a curve on a nonlinear method, or when a fit fails its check.
+        ``None`` for kinds without an exact bound (angle, inside, outside), for a curve
+        on a nonlinear method, or when a fit fails its check.
     """
-    times = candidates(ev.rig, part, params, span)
+    if any(not ev.rig.curves[c].track.linear for c in part.curves):
+        return None
+    lo, hi = float(span[0]), float(span[1])
+    if hi <= lo:
+        return Bound(float(residual_at(ev.rig, part, params, np.array([lo]))[0]), lo, True)
+    return part.bound(ev, params, (lo, hi))
+
+
+def exact_bound(
+    ev: Evaluator, part: Part[Any], params: Any, span: tuple[float, float], peaks: Peaks
+) -> Bound | None:
+    """A kind's exact bound over ``span`` (``t₀ < t₁``) from where it ``peaks`` on each piece.
+
+    The polynomials locate the times where the residual can be largest (per piece:
+    its ends and the kind's ``peaks``); the value is the part's own
+    :meth:`~.kinds.base.Part.residual` there, in its unit, so the bound is a value the
+    residual reaches and at least every sampled one. ``None`` when ``peaks`` raises
+    :class:`ValueError`.
+    """
+    times = candidates(ev.rig, part, span, peaks)
     if times is None:
         return None
     values = residual_at(ev.rig, part, params, times)
@@ -114,32 +127,19 @@ def part_bound(ev: Evaluator, part: Part[Any], params: Any, span: tuple[float, f
     return Bound(float(values[i]), float(times[i]), True)
 
 
-def candidates(rig: Rig, part: Part[Any], params: Any, span: tuple[float, float]) -> Array | None:
+def candidates(rig: Rig, part: Part[Any], span: tuple[float, float], peaks: Peaks) -> Array | None:
     """Sorted times of ``span`` where the residual of ``part`` is largest on some piece, or ``None``.
 
-    For every piece: its ends, just inside its ends (:data:`INSIDE`), and the exact
-    extrema of the part's polynomials. ``None`` when the part has no exact bound.
+    For every piece: its ends, just inside its ends (:data:`INSIDE`), and the times
+    ``peaks`` gives. ``None`` when ``peaks`` raises :class:`ValueError`.
     """
-    if any(not rig.curves[c].track.linear for c in part.curves):
-        return None
     lo, hi = float(span[0]), float(span[1])
-    if hi <= lo:
-        return np.array([lo])
     sides = tuple(w for w, _ in part.sides)
     found: list[float] = []
     try:
         for a, b in polytime.pieces(breaks(rig, sides, part.curves, (lo, hi)), lo, hi):
             found += [a, b, a + INSIDE * (b - a), b - INSIDE * (b - a)]
-            if isinstance(part, PointPart):
-                found += _point(rig, part, a, b)
-            elif isinstance(part, DistancePart):
-                found += _distance(rig, part, a, b)
-            elif isinstance(part, AreaPart):
-                found += _area(rig, part, a, b)
-            elif isinstance(part, DerivativePart):
-                found += _derivative(rig, part, params.sigma, params.floor, a, b)
-            else:
-                return None
+            found += peaks(rig, a, b)
     except ValueError:
         # A fit that fails its check (PolyFitError), or a ratio whose denominator reaches 0
         # inside a piece (a tangent that vanishes with a zero floor): no exact bound, and the
@@ -153,6 +153,8 @@ def residual_at(rig: Rig, part: Part[Any], params: Any, times: Array) -> Array:
 
     Measured on the part's curves alone (a rig of those), not on every curve of the scene.
     """
+    from .detect import detect  # detection imports the kinds, which import this module
+
     mine = Rig({c: rig.curves[c] for c in part.curves})
     ev = Evaluator(mine, np.arange(times.shape[0], dtype=np.int64), times, samples=0)
     return detect(ev, [part], [params])[0].frame_residuals
@@ -195,7 +197,7 @@ def cv_poly(rig: Rig, curve: str, lo: float, hi: float) -> tuple[TimePoly, int]:
     """CVs of ``curve`` on ``[lo, hi]`` (coefficients (d + 1, n, dim)) and their degree ``d``."""
     c = rig.curves[curve]
     w = _weight_poly(c.track, lo, hi)
-    assert w is not None  # linear tracks only (checked by candidates)
+    assert w is not None  # linear tracks only (checked by part_bound)
     return TimePoly(lo, hi, np.einsum("jk,knd->jnd", w.coef, c.keys)), w.degree
 
 
@@ -242,88 +244,6 @@ def extrema(p: Chebyshev, lo: float, hi: float) -> list[float]:
     return [polymax.minimize(p, (lo, hi))[1], polymax.maximize(p, (lo, hi))[1]]
 
 
-def _norm(matrix: tuple[tuple[float, ...], ...] | None) -> float:
+def norm1(matrix: tuple[tuple[float, ...], ...] | None) -> float:
     """``Σ |M_ij|`` (0 without a matrix): a bound on how much ``M`` scales a vector."""
     return float(np.abs(np.array(matrix, dtype=np.float64)).sum()) if matrix is not None else 0.0
-
-
-# --- the kinds: candidate times on one piece [lo, hi] ------------------------------------
-
-
-def _point(rig: Rig, part: PointPart, lo: float, hi: float) -> list[float]:
-    """``max √q`` is at ``max q``, ``q = |a − (M b + τ)|²``."""
-    offset = np.array(part.offset) if part.offset is not None else 0.0
-    factor = 1.0 + _norm(part.matrix) + float(np.abs(offset).sum())
-
-    def gap2(a: Array, b: Array) -> Array:
-        return np.sum((a - mapped(part.matrix, b) - offset) ** 2, axis=1)
-
-    a, b = side_poly(rig, part.a, 0, lo, hi), side_poly(rig, part.b, 0, lo, hi)
-    if part.a.moving is None and part.b.moving is None:  # the gap is a polynomial: square it exactly
-        return [polymax.maximize(_gap_squared(a, b, part.matrix, offset), (lo, hi))[1]]
-    return [polymax.maximize(product(gap2, (a, b), 2 * max(a.degree, b.degree), factor), (lo, hi))[1]]
-
-
-def _gap_squared(
-    a: TimePoly, b: TimePoly, matrix: tuple[tuple[float, ...], ...] | None, offset: Array | float
-) -> Chebyshev:
-    """``|a − (M b + τ)|²`` from the sides' coefficients: Chebyshev products, no fit."""
-    n = max(a.coef.shape[0], b.coef.shape[0])
-    gap = np.zeros((n, a.coef.shape[1]))
-    gap[: a.coef.shape[0]] += a.coef
-    gap[: b.coef.shape[0]] -= mapped(matrix, b.coef)
-    gap[0] -= offset
-    q: Array = np.zeros(1)
-    for d in range(gap.shape[1]):
-        q = np.asarray(C.chebadd(q, C.chebmul(gap[:, d], gap[:, d])), dtype=np.float64)
-    return Chebyshev(q, domain=[a.lo, a.hi])
-
-
-def _distance(rig: Rig, part: DistancePart, lo: float, hi: float) -> list[float]:
-    """``| √p − δ |`` is largest where ``p = |a − b|²`` is smallest or largest."""
-
-    def dist2(a: Array, b: Array) -> Array:
-        return np.sum((a - b) ** 2, axis=1)
-
-    a, b = side_poly(rig, part.a, 0, lo, hi), side_poly(rig, part.b, 0, lo, hi)
-    return extrema(product(dist2, (a, b), 2 * max(a.degree, b.degree)), lo, hi)
-
-
-def _area(rig: Rig, part: AreaPart, lo: float, hi: float) -> list[float]:
-    """``| |A| − A₀ |`` is largest where ``A`` is smallest or largest, or where it is 0."""
-    basis = rig.curves[part.curve].basis
-    x, deg = cv_poly(rig, part.curve, lo, hi)
-    size = float(np.abs(x.coef).sum())
-    area = polytime.fit(lambda t: shapes.signed_area(basis, x(t)), lo, hi, 2 * deg, size * size).scalar()
-    return extrema(area, lo, hi) + [float(r) for r in polymax.real_roots(area, (lo, hi))[:1]]
-
-
-def _derivative(
-    rig: Rig, part: DerivativePart, sigma: float, floor: float, lo: float, hi: float
-) -> list[float]:
-    """``g / max(A, B, floor²)``: its exact maximum on each part where one of the three is largest.
-
-    ``g = |a^(k) − σ M b^(k)|²``, ``A = |a^(k)|²``, ``B = |σ M b^(k)|²``; the parts are
-    cut at the real roots of ``A − B``, ``A − floor²`` and ``B − floor²``.
-    """
-    k = part.order
-
-    def scaled(b: Array) -> Array:
-        return sigma * mapped(part.matrix, b)
-
-    a, b = side_poly(rig, part.a, k, lo, hi), side_poly(rig, part.b, k, lo, hi)
-    factor = 1.0 + abs(sigma) * (1.0 + _norm(part.matrix))
-    g = product(
-        lambda ea, eb: np.sum((ea - scaled(eb)) ** 2, axis=1), (a, b), 2 * max(a.degree, b.degree), factor
-    )
-    na = product(lambda ea: np.sum(ea**2, axis=1), (a,), 2 * a.degree)
-    nb = product(lambda eb: np.sum(scaled(eb) ** 2, axis=1), (b,), 2 * b.degree, factor)
-    fl = Chebyshev([floor * floor], domain=[lo, hi])
-    cuts = np.concatenate([polymax.real_roots(u - v, (lo, hi)) for u, v in ((na, nb), (na, fl), (nb, fl))])
-    out = [float(c) for c in cuts]
-    for c0, c1 in polytime.pieces(cuts, lo, hi):
-        mid = np.array([(c0 + c1) / 2.0])
-        den = max((na, nb, fl), key=lambda d: float(d(mid)[0]))
-        if float(den(mid)[0]) > 0:  # else g = 0 there too (a, b and the floor all zero)
-            out.append(polymax.maximize_ratio(g, den, (c0, c1))[1])
-    return out

@@ -1,5 +1,5 @@
 """Part kinds live in one module each: a made-up kind, written and registered here alone,
-goes through the checker, detection, the report and snap.
+goes through the checker, detection, the report and snap, and can give its own exact bound.
 
 The made-up kind is ``level``: ``a`` is at the height of ``b`` plus ``rise``,
 ``a_y = b_y + rise``, an affine map of the CVs (linear when ``rise = 0``).
@@ -15,9 +15,11 @@ from typing import Any, get_args
 
 import numpy as np
 import pytest
+from numpy.polynomial import Chebyshev
 
 from inbetween_cli import pipeline, snap
 from inbetween_cli.constraints import criteria
+from inbetween_cli.constraints.bounds import Bound, exact_bound, extrema, residual_at, side_poly
 from inbetween_cli.constraints.criteria import Criterion
 from inbetween_cli.constraints.evaluate import Evaluator
 from inbetween_cli.constraints.kinds import PART_KINDS, SCENE_KINDS, NoParams, PairPart, expands, register
@@ -25,7 +27,7 @@ from inbetween_cli.constraints.kinds.base import Array
 from inbetween_cli.constraints.parts import Builder, ConstraintSpec, expand
 from inbetween_cli.report import to_json, to_markdown
 from inbetween_cli.scene.model import Constraint, CurveRef, Scene
-from inbetween_cli.timeline import Rig
+from inbetween_cli.timeline import Rig, compile_scene
 
 from ._scenes import ATTACH, mickey, validated
 
@@ -65,6 +67,31 @@ def _level(builder: Builder, c: Any) -> list[LevelPart]:
     return [LevelPart(label=f"level: {a.text} with {b.text}", tolerance=tol, a=a, b=b, rise=c.rise)]
 
 
+@dataclass(frozen=True, kw_only=True)
+class PeakLevelPart(LevelPart):
+    """A level that gives its own exact bound: ``a_y − b_y − rise`` is a polynomial on each
+    piece, so its absolute value is largest where it is smallest or largest."""
+
+    kind = "peak-level"
+
+    def bound(self, ev: Evaluator, params: NoParams, span: tuple[float, float]) -> Bound | None:
+        def peaks(rig: Rig, lo: float, hi: float) -> list[float]:
+            a, b = side_poly(rig, self.a, 0, lo, hi), side_poly(rig, self.b, 0, lo, hi)
+            gap = np.zeros(max(a.degree, b.degree) + 1)
+            gap[: a.degree + 1] += a.coef[:, 1]
+            gap[: b.degree + 1] -= b.coef[:, 1]
+            gap[0] -= self.rise
+            return extrema(Chebyshev(gap, domain=[lo, hi]), lo, hi)
+
+        return exact_bound(ev, self, params, span, peaks)
+
+
+def _peak_level(builder: Builder, c: Any) -> list[PeakLevelPart]:
+    a, b = builder.where(c.a), builder.where(c.b)
+    tol = builder.tol(PeakLevelPart, c.tolerance, PeakLevelPart.unit)
+    return [PeakLevelPart(label=f"peak level: {a.text} with {b.text}", tolerance=tol, a=a, b=b)]
+
+
 @pytest.fixture
 def level() -> Iterator[None]:
     """Register the made-up kind for one test (the registry is global)."""
@@ -74,10 +101,19 @@ def level() -> Iterator[None]:
     del PART_KINDS["level"], SCENE_KINDS["level"]
 
 
-def level_constraint(a: str, b: str, rise: float = 0.0) -> SimpleNamespace:
+@pytest.fixture
+def peak_level(level: None) -> Iterator[None]:
+    """Register the made-up kind with its own bound for one test, besides ``level``."""
+    register(PeakLevelPart)
+    expands("peak-level")(_peak_level)
+    yield
+    del PART_KINDS["peak-level"], SCENE_KINDS["peak-level"]
+
+
+def level_constraint(a: str, b: str, rise: float = 0.0, kind: str = "level") -> SimpleNamespace:
     """A scene constraint of the made-up kind (the scene model admits only its own kinds)."""
     return SimpleNamespace(
-        kind="level",
+        kind=kind,
         name=f"level-{a}-{b}".replace(" ", ""),
         a=CurveRef(curve=a.split()[0], at=a.split()[1]),
         b=CurveRef(curve=b.split()[0], at=float(b.split()[1])),
@@ -159,6 +195,38 @@ def test_snap_asks_the_made_up_kind(level: None, monkeypatch: pytest.MonkeyPatch
     attach, r = pipeline.check(moved, "test", pipeline.plan(moved)).results
     assert r.parts[0].criteria["keys"].ok and r.parts[0].worst_key_residual < 1e-9
     assert attach.verdict == "guaranteed"  # the nose's start did not move
+
+
+def test_made_up_kind_gives_its_own_exact_bound(peak_level: None, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The checker asks the kind (Part.bound): its exact bound is in the report; without one, sampled."""
+    s = validated(mickey([ATTACH]))
+    # nose's end is not at head's height at 0: not guaranteed, so the bound is asked of the kind
+    plain_c = level_constraint("nose end", "head 0")
+    peak_c = level_constraint("nose end", "head 0", kind="peak-level")
+    with_levels(monkeypatch, pipeline, plain_c, peak_c)
+    checked = pipeline.check(s, "test", pipeline.plan(s))
+    _, plain, peak = checked.results
+    assert plain.parts[0].bound is not None and not plain.parts[0].bound.exact  # no bound of its own
+    (part,) = peak.parts
+    assert part.bound is not None and part.bound.exact
+    assert part.bound.value >= part.max_residual  # at least every sampled residual
+
+    # the value is the kind's own: its residual's maximum over continuous time
+    (made,) = Builder(s).expand(2, peak_c).parts
+    rig = compile_scene(s)
+    ev = Evaluator(rig, np.arange(49), np.arange(49.0), samples=0)
+    assert made.bound(ev, NoParams(), (0.0, 48.0)) == part.bound
+    sampled = residual_at(rig, made, NoParams(), np.linspace(0.0, 48.0, 20_001)).max()
+    assert sampled <= part.bound.value <= sampled * (1 + 1e-6)
+
+    report = json.loads(to_json(checked.report))
+    shown = report["constraints"][2]["parts"][0]["bound"]
+    assert (shown["value"], shown["t"], shown["exact"]) == (
+        float(f"{part.bound.value:.12g}"),
+        part.bound.t,
+        True,
+    )
+    assert report["constraints"][1]["parts"][0]["bound"]["exact"] is False
 
 
 def test_a_kind_name_is_taken_once(level: None) -> None:

@@ -12,12 +12,15 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ...geom import shapes
+from ...geom import polymax, polytime, shapes
+from ..bounds import cv_poly, exact_bound, extrema
 from ..criteria import Criterion
 from ..words import FIX_QUADRATIC, fmt
 from .base import Array, Part, expands, register
 
 if TYPE_CHECKING:
+    from ...timeline import Rig
+    from ..bounds import Bound
     from ..evaluate import Evaluator
     from ..parts import Builder
 
@@ -83,6 +86,24 @@ class AreaPart(Part[AreaParams]):
     def note(self, params: AreaParams) -> str:
         """``A₀`` in square pixels."""
         return f"A₀ = {fmt(params.value)} px²"
+
+    def bound(self, ev: Evaluator, params: AreaParams, span: tuple[float, float]) -> Bound | None:
+        """Exact: ``A(t)`` is quadratic in the CVs, a polynomial of degree ``2 d`` on each piece.
+
+        It is interpolated from the exact area (Green's theorem, exact Gauss–Legendre,
+        see :func:`~inbetween_cli.geom.shapes.signed_area`) at ``2 d + 1`` times;
+        ``| |A| − A₀ | / max(A₀, floor)`` is largest at an end of the range of ``|A|``
+        on the piece.
+        """
+        return exact_bound(ev, self, params, span, self._peaks)
+
+    def _peaks(self, rig: Rig, lo: float, hi: float) -> list[float]:
+        """``| |A| − A₀ |`` is largest where ``A`` is smallest or largest, or where it is 0."""
+        basis = rig.curves[self.curve].basis
+        x, deg = cv_poly(rig, self.curve, lo, hi)
+        size = float(np.abs(x.coef).sum())
+        area = polytime.fit(lambda t: shapes.signed_area(basis, x(t)), lo, hi, 2 * deg, size * size).scalar()
+        return extrema(area, lo, hi) + [float(r) for r in polymax.real_roots(area, (lo, hi))[:1]]
 
     def linear(self, ev: Evaluator, params: AreaParams) -> Criterion:
         """Never: quadratic in the CVs."""

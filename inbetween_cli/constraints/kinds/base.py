@@ -12,6 +12,8 @@ A *part* is a primitive constraint (docs/theory.md, "constraints"); its class (i
   :meth:`Part.prepare_snap`, :meth:`Part.snap_target`);
 - the linear map of the CVs it is, when it is one (:meth:`Part.linear_map`): what
   ``--repair`` keeps exact while it moves a frame's CVs;
+- its largest residual over continuous time, when it has an exact one
+  (:meth:`Part.bound`, with the polynomials of :mod:`..bounds`);
 - its words: its label, and the reasons of its ``linear`` criterion.
 
 The checker, detection, snap and the report ask the kind, never its name. A kind
@@ -32,6 +34,7 @@ from ..where import Where
 
 if TYPE_CHECKING:
     from ...timeline import Rig
+    from ..bounds import Bound
     from ..criteria import Criterion
     from ..evaluate import Evaluator
     from ..parts import Builder
@@ -145,6 +148,17 @@ class Part(Generic[P]):
 
         Asked only of parts whose ``linear`` criterion holds: ``--repair`` moves CVs
         inside the null space of these maps, so a guaranteed part stays exact.
+        """
+        return None
+
+    def bound(self, ev: Evaluator, params: P, span: tuple[float, float]) -> Bound | None:
+        """Its exact largest residual over the times ``span = (t₀, t₁)``, or ``None`` (none).
+
+        ``None``, the default, makes the checker report the sampled maximum
+        (``exact: false``). Asked by :func:`~..bounds.part_bound` only when
+        ``t₀ < t₁`` and every curve of the part is on a linear method (its CVs are
+        polynomials in ``t`` between keys); a kind whose residual comes from such
+        polynomials gives where it peaks on each piece to :func:`~..bounds.exact_bound`.
         """
         return None
 

@@ -12,7 +12,10 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.polynomial import Chebyshev
 
+from ...geom import polymax, polytime
+from ..bounds import exact_bound, norm1, product, side_poly
 from ..criteria import Criterion
 from ..words import primed
 from .base import Array, LinearMap, PairPart, expands, mapped, register
@@ -20,6 +23,7 @@ from .tangent import tangent_floor, zero_tangent_note
 
 if TYPE_CHECKING:
     from ...timeline import Rig
+    from ..bounds import Bound
     from ..evaluate import Evaluator
     from ..parts import Builder
     from ..where import Where
@@ -102,6 +106,45 @@ class DerivativePart(PairPart[DerivativeParams]):
         dim = ev.rig.curves[self.a.curve].dim
         m = np.eye(dim) if self.matrix is None else np.array(self.matrix)
         return self.pair_map(ev, params.sigma * m, None)
+
+    def bound(self, ev: Evaluator, params: DerivativeParams, span: tuple[float, float]) -> Bound | None:
+        """Exact: ``g/D`` with ``g = |a^(k) − σ M b^(k)|²`` and ``D = max(|a^(k)|², |σ M b^(k)|², floor²)``.
+
+        Each piece is cut where two of the three cross (real roots of their
+        differences), and on each part ``D`` is one polynomial: the maximum of the
+        ratio is at an end or a root of ``g' D − g D'``.
+        """
+        return exact_bound(ev, self, params, span, lambda rig, lo, hi: self._peaks(rig, params, lo, hi))
+
+    def _peaks(self, rig: Rig, params: DerivativeParams, lo: float, hi: float) -> list[float]:
+        """``g / max(A, B, floor²)``: its exact maximum on each part where one of the three is largest.
+
+        ``g = |a^(k) − σ M b^(k)|²``, ``A = |a^(k)|²``, ``B = |σ M b^(k)|²``; the parts are
+        cut at the real roots of ``A − B``, ``A − floor²`` and ``B − floor²``.
+        """
+        k, sigma, floor = self.order, params.sigma, params.floor
+
+        def scaled(b: Array) -> Array:
+            return sigma * mapped(self.matrix, b)
+
+        a, b = side_poly(rig, self.a, k, lo, hi), side_poly(rig, self.b, k, lo, hi)
+        factor = 1.0 + abs(sigma) * (1.0 + norm1(self.matrix))
+        g = product(
+            lambda ea, eb: np.sum((ea - scaled(eb)) ** 2, axis=1), (a, b), 2 * max(a.degree, b.degree), factor
+        )
+        na = product(lambda ea: np.sum(ea**2, axis=1), (a,), 2 * a.degree)
+        nb = product(lambda eb: np.sum(scaled(eb) ** 2, axis=1), (b,), 2 * b.degree, factor)
+        fl = Chebyshev([floor * floor], domain=[lo, hi])
+        cuts = np.concatenate(
+            [polymax.real_roots(u - v, (lo, hi)) for u, v in ((na, nb), (na, fl), (nb, fl))]
+        )
+        out = [float(c) for c in cuts]
+        for c0, c1 in polytime.pieces(cuts, lo, hi):
+            mid = np.array([(c0 + c1) / 2.0])
+            den = max((na, nb, fl), key=lambda d: float(d(mid)[0]))
+            if float(den(mid)[0]) > 0:  # else g = 0 there too (a, b and the floor all zero)
+                out.append(polymax.maximize_ratio(g, den, (c0, c1))[1])
+        return out
 
     def key_note(self, ev: Evaluator, idx: Array, params: DerivativeParams) -> str:
         """A zero derivative has no direction."""

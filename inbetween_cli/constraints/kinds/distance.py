@@ -13,12 +13,14 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..bounds import exact_bound, extrema, product, side_poly
 from ..criteria import Criterion, affine
 from ..words import FIX_QUADRATIC, at_t, fmt
 from .base import RESTRICTED_NEAR, Array, LinearMap, PairPart, expands, register
 
 if TYPE_CHECKING:
     from ...timeline import Rig
+    from ..bounds import Bound
     from ..evaluate import Evaluator
     from ..parts import Builder
 
@@ -88,6 +90,23 @@ class DistancePart(PairPart[DistanceParams]):
     def linear_map(self, ev: Evaluator, params: DistanceParams) -> LinearMap | None:
         """The restricted form ``a − b = τ``."""
         return self.pair_map(ev, None, np.asarray(params.offset))
+
+    def bound(self, ev: Evaluator, params: DistanceParams, span: tuple[float, float]) -> Bound | None:
+        """Exact: with ``|a − b| = √p``, on a piece ``√p`` takes every value of ``[√min p, √max p]``.
+
+        So ``| √p − δ |`` is largest at one of those two ends: where ``p`` is smallest
+        or largest.
+        """
+        return exact_bound(ev, self, params, span, self._peaks)
+
+    def _peaks(self, rig: Rig, lo: float, hi: float) -> list[float]:
+        """Where ``p = |a − b|²`` is smallest and largest on the piece ``[lo, hi]``."""
+
+        def dist2(a: Array, b: Array) -> Array:
+            return np.sum((a - b) ** 2, axis=1)
+
+        a, b = side_poly(rig, self.a, 0, lo, hi), side_poly(rig, self.b, 0, lo, hi)
+        return extrema(product(dist2, (a, b), 2 * max(a.degree, b.degree)), lo, hi)
 
     def prepare_snap(self, ev: Evaluator, params: DistanceParams) -> DistanceSnap:
         """Whether every key is within :data:`RESTRICTED_NEAR` of ``a = b + τ``."""

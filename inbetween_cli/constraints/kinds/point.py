@@ -12,12 +12,18 @@ from math import radians
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.polynomial import Chebyshev
+from numpy.polynomial import chebyshev as C
 
+from ...geom import polymax
+from ...geom.polytime import TimePoly
+from ..bounds import exact_bound, norm1, product, side_poly
 from ..criteria import Criterion, affine
 from .base import Array, LinearMap, NoParams, PairPart, expands, mapped, register
 
 if TYPE_CHECKING:
     from ...timeline import Rig
+    from ..bounds import Bound
     from ..evaluate import Evaluator
     from ..parts import Builder
     from ..where import Where
@@ -81,6 +87,23 @@ class PointPart(PairPart[NoParams]):
         m = None if self.matrix is None else np.array(self.matrix)
         return self.pair_map(ev, m, None if self.offset is None else np.array(self.offset))
 
+    def bound(self, ev: Evaluator, params: NoParams, span: tuple[float, float]) -> Bound | None:
+        """Exact: ``|a − (M b + τ)| = √q`` with ``q`` the squared gap, so ``max √q = √max q``."""
+        return exact_bound(ev, self, params, span, self._peaks)
+
+    def _peaks(self, rig: Rig, lo: float, hi: float) -> list[float]:
+        """Where ``q = |a − (M b + τ)|²`` is largest on the piece ``[lo, hi]``."""
+        offset = np.array(self.offset) if self.offset is not None else 0.0
+        factor = 1.0 + norm1(self.matrix) + float(np.abs(offset).sum())
+
+        def gap2(a: Array, b: Array) -> Array:
+            return np.sum((a - mapped(self.matrix, b) - offset) ** 2, axis=1)
+
+        a, b = side_poly(rig, self.a, 0, lo, hi), side_poly(rig, self.b, 0, lo, hi)
+        if self.a.moving is None and self.b.moving is None:  # the gap is a polynomial: square it exactly
+            return [polymax.maximize(_gap_squared(a, b, self.matrix, offset), (lo, hi))[1]]
+        return [polymax.maximize(product(gap2, (a, b), 2 * max(a.degree, b.degree), factor), (lo, hi))[1]]
+
     def snap_target(self, plan: object, rig: Rig, t: float) -> tuple[Array, Array]:
         """``a`` onto ``M b + τ``."""
         row, eb = self.snap_sides(rig, t)
@@ -88,6 +111,21 @@ class PointPart(PairPart[NoParams]):
         if self.offset is not None:
             target = target + np.array(self.offset)
         return row, target
+
+
+def _gap_squared(
+    a: TimePoly, b: TimePoly, matrix: tuple[tuple[float, ...], ...] | None, offset: Array | float
+) -> Chebyshev:
+    """``|a − (M b + τ)|²`` from the sides' coefficients: Chebyshev products, no fit."""
+    n = max(a.coef.shape[0], b.coef.shape[0])
+    gap = np.zeros((n, a.coef.shape[1]))
+    gap[: a.coef.shape[0]] += a.coef
+    gap[: b.coef.shape[0]] -= mapped(matrix, b.coef)
+    gap[0] -= offset
+    q: Array = np.zeros(1)
+    for d in range(gap.shape[1]):
+        q = np.asarray(C.chebadd(q, C.chebmul(gap[:, d], gap[:, d])), dtype=np.float64)
+    return Chebyshev(q, domain=[a.lo, a.hi])
 
 
 @expands("point")
