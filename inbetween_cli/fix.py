@@ -94,6 +94,8 @@ class _State:
     method: dict[str, str]
     ends: dict[str, str]
     keys: dict[str, dict[float, dict[str, float]]]
+    #: curve → the curve whose timing it takes (``timing_of``, to the end of the chain), or itself
+    root: dict[str, str] = field(default_factory=dict)
     #: (curve, t or None, field) → (value, constraint) written or relied upon
     written: dict[tuple[str, float | None, str], tuple[Any, str]] = field(default_factory=dict)
     read: dict[tuple[str, float | None, str], tuple[Any, str]] = field(default_factory=dict)
@@ -107,7 +109,8 @@ def _state(scene: Scene) -> _State:
         n: {float(k.t): {f: float(getattr(k, f)) for f in KEY_FIELDS} for k in c.keys}
         for n, c in scene.curves.items()
     }
-    return _State(method, ends, keys)
+    root = {n: rig.timing_source(n) or n for n in rig.curves}
+    return _State(method, ends, keys, root)
 
 
 def _wanted(ev: Checker, scene: Scene, part: Part[Any], crit: dict[str, Any]) -> list[tuple[str, str, str]]:
@@ -145,8 +148,15 @@ def _try(
 
 
 def _conform(st: _State, dst: str, src: str) -> tuple[list[Any], list[Any]]:
-    """Writes making ``dst``'s track equal ``src``'s, and the reads of ``src`` they rely on."""
+    """Writes making ``dst``'s track equal ``src``'s, and the reads of ``src`` they rely on.
+
+    A curve that takes another's timing (``timing_of``) has no track of its own: the
+    edits go to the curve it takes it from (which has the same track).
+    """
+    dst, src = st.root[dst], st.root[src]
     writes: list[Any] = []
+    if dst == src:
+        return writes, []
     reads: list[Any] = []
     if st.method[dst] != st.method[src]:
         writes.append((dst, None, "method", st.method[src]))
@@ -220,6 +230,12 @@ def plan_tracks(scene: Scene) -> tuple[_State, dict[str, list[Any]], list[Confli
         excluded |= set(clash.constraints)
 
 
+def _whose(st: _State, curve: str) -> str:
+    """``tail``, or ``ear, whose timing tail takes (timing_of)``: the curve an edit of ``curve``'s track goes to."""
+    root = st.root[curve]
+    return curve if root == curve else f"{root}, whose timing {curve} takes (timing_of)"
+
+
 def _plan_once(
     scene: Scene,
     needs: list[tuple[str, str, str, str]],
@@ -237,9 +253,12 @@ def _plan_once(
         if name in excluded:
             continue
         if what == "linearize":
-            if ev.tracks.superposition_error(ev.rig.curves[a].track) <= 1e-9 or st.method[a] == LINEAR_METHOD:
+            if (
+                ev.tracks.superposition_error(ev.rig.curves[a].track) <= 1e-9
+                or st.method[st.root[a]] == LINEAR_METHOD
+            ):
                 continue
-            writes: list[Any] = [(a, None, "method", LINEAR_METHOD)]
+            writes: list[Any] = [(st.root[a], None, "method", LINEAR_METHOD)]
             hit = _try(st, name, writes, [])
             if hit is not None:
                 return (
@@ -252,14 +271,14 @@ def _plan_once(
             writes, reads = _conform(st, a, b)
             hit = _try(st, name, writes, reads)
             if hit is None:
-                sides[name] = f"edits {a}, the dependent (a) side"
+                sides[name] = f"edits {_whose(st, a)}, the dependent (a) side"
             else:
                 writes, reads = _conform(st, b, a)
                 if _try(st, name, writes, reads) is not None:
                     fields = sorted({f for _, _, f, _ in _conform(st, a, b)[0]})
                     why = f"{hit} and {name} want different {', '.join(fields)} on {a} or {b}"
                     return st, planned, sides, Conflict((hit, name), why)
-                sides[name] = f"edits {b}, the b side: {a}'s values are fixed by {hit}"
+                sides[name] = f"edits {_whose(st, b)}, the b side: {a}'s values are fixed by {hit}"
         _apply(st, writes)
         planned.setdefault(name, []).extend(writes)
     return st, planned, sides, None
@@ -293,6 +312,8 @@ class _Text:
         self.text, self.source, self.json = text, source.resolve(), json
         self.lines = _offsets(text)
         self.edits: list[tuple[int, int, str]] = []
+        #: the file's line ending: new lines are written with it (a CRLF file stays CRLF)
+        self.nl = "\r\n" if "\r\n" in text else "\r" if "\r" in text else "\n"
 
     def offset(self, path: tuple[Any, ...], key: bool = False) -> int:
         line, col = (self.source.key_positions if key else self.source.positions)[path]
@@ -329,7 +350,7 @@ class _Text:
         else:
             indent = first - line_start
             eol = self._eol(end)
-            self.edits.append((eol, eol, "\n" + " " * indent + f"{name}: {self.value(value)}"))
+            self.edits.append((eol, eol, self.nl + " " * indent + f"{name}: {self.value(value)}"))
 
     def _end(self, path: tuple[Any, ...]) -> int:
         """Offset just past the text of the value at ``path`` (a scalar or a flow collection)."""
@@ -346,28 +367,48 @@ class _Text:
         m = re.compile(r"[^\r\n]*").match(self.text, offset)
         return m.end() if m else offset
 
-    def insert_key(self, curve: str, before: int | None, text_of: Any) -> None:
-        """Insert a key into ``curve``'s keys: before key index ``before``, or after the last."""
+    def insert_key(self, curve: str, before: int | None, entry: str) -> None:
+        """Insert the flow mapping ``entry`` into ``curve``'s keys: before key index ``before``, or after the last.
+
+        In the style of the neighbour key: a block item (``- {...}``) on a line of its
+        own, above the comment lines that lead the key it goes before; an item of a flow
+        list (or a JSON array) on its own line when that key starts its line, else in
+        the line, after a comma.
+        """
         keys = ("curves", curve, "keys")
         n = len(_get(self.source.data, keys))
         ref = before if before is not None else n - 1
         start = self.offset((*keys, ref))
-        line_start = self.lines[_line_of(self.lines, start)]
+        row = _line_of(self.lines, start)
+        line_start = self.lines[row]
         prefix = self.text[line_start:start]
-        if self.json or not prefix.strip().startswith("-"):
-            entry = text_of(True)
+        block = not self.json and prefix.strip().startswith("-")
+        if not block and prefix.strip():
             if before is not None:
                 self.edits.append((start, start, entry + ", "))
             else:
                 end = self._end((*keys, ref))
                 self.edits.append((end, end, ", " + entry))
             return
-        entry = prefix + text_of(False)
         if before is not None:
-            self.edits.append((line_start, line_start, entry + "\n"))
+            # the comments just above a key belong to it: the new key goes above them
+            while row > 0 and not self.json:
+                above = self.text[self.lines[row - 1] : self.lines[row]].strip()
+                if not above.startswith("#"):
+                    break
+                row -= 1
+            at = self.lines[row]
+            if block:
+                self.edits.append((at, at, prefix + entry + self.nl))
+            else:
+                self.edits.append((at, at, prefix + entry + "," + self.nl))
+            return
+        end = self._end((*keys, ref))
+        if block:
+            eol = self._eol(end)
+            self.edits.append((eol, eol, self.nl + prefix + entry))
         else:
-            eol = self._eol(self._end((*keys, ref)))
-            self.edits.append((eol, eol, "\n" + entry))
+            self.edits.append((end, end, "," + self.nl + prefix + entry))
 
     def result(self) -> str:
         out = self.text
@@ -386,6 +427,18 @@ def _get(data: Any, path: tuple[Any, ...]) -> Any:
     for p in path:
         data = data[p]
     return data
+
+
+def _key_entry(doc: _Text, t: float, cvs: Any, params: dict[str, float] | None) -> str:
+    """A key as a flow mapping: ``{t: 4, cvs: [[1, 2], ...], tension: 0.5}``; ``cvs`` only without ``params``.
+
+    ``params`` ``None``: the key of a curve that takes its timing from another (``timing_of``).
+    """
+    rows = ", ".join("[" + ", ".join(_num(float(f"{x:.12g}")) for x in row) + "]" for row in cvs)
+    if params is None:
+        return "{" + f"{doc.q('cvs')}: [{rows}]" + "}"
+    extra = "".join(f", {doc.q(k)}: {_num(v)}" for k, v in params.items() if v)
+    return "{" + f"{doc.q('t')}: {_num(t)}, {doc.q('cvs')}: [{rows}]{extra}" + "}"
 
 
 def plan_fix(text: str, file: str, scene: Scene, source: Source) -> FixPlan:
@@ -435,21 +488,25 @@ def plan_fix(text: str, file: str, scene: Scene, source: Source) -> FixPlan:
             elif f == "key":
                 times = [float(k.t) for k in curve.keys]
                 before = next((i for i, tk in enumerate(times) if tk > t), None)
-                cvs = rig.curves[c].cvs(np.array([t]))[0]
-                params = st.keys[c][t]
-
-                def entry(
-                    as_json: bool, t: float = t, cvs: Any = cvs, params: dict[str, float] = params
-                ) -> str:
-                    rows = ", ".join(
-                        "[" + ", ".join(_num(float(f"{x:.12g}")) for x in row) + "]" for row in cvs
-                    )
-                    extra = "".join(f", {doc.q(k)}: {_num(v)}" for k, v in params.items() if v)
-                    return "{" + f"{doc.q('t')}: {_num(t)}, {doc.q('cvs')}: [{rows}]{extra}" + "}"
-
-                doc.insert_key(c, before, entry)
                 why = f"{constraint}: the other curve has a key there; {c}'s drawing at t={t:g} is kept, its motion between keys changes"
-                edits.append(Edit(c, t, "key", "(none)", f"inserted with {c}'s own CVs at t={t:g}", why))
+                # the curves that take c's timing (timing_of) get a key there too, cvs only
+                takers = [n for n in scene.curves if n != c and st.root[n] == c]
+                for n in (c, *takers):
+                    cvs = rig.curves[n].cvs(np.array([t]))[0]
+                    timed = n == c
+                    doc.insert_key(n, before, _key_entry(doc, t, cvs, st.keys[c][t] if timed else None))
+                    edits.append(
+                        Edit(
+                            n,
+                            t,
+                            "key",
+                            "(none)",
+                            f"inserted with {n}'s own CVs at t={t:g}",
+                            why
+                            if timed
+                            else f"{constraint}: {n} takes {c}'s timing (timing_of); {n}'s drawing at t={t:g} is kept",
+                        )
+                    )
             else:
                 k = next((i for i, kk in enumerate(curve.keys) if float(kk.t) == t), None)
                 old = float(getattr(curve.keys[k], f)) if k is not None else 0.0

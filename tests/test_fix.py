@@ -235,3 +235,157 @@ def test_not_visible(residual: float) -> None:
         == "violated, not visible at 640×480: 0.03 px"
     )
     assert verdict_text("violated", True, 3.0, "px", (640, 480)) == "violated"
+
+
+# --- inserting keys into scenes of every layout -----------------------------------------------
+
+#: hand lacks arm's key at t=4 and has its own tension at t=8: `fix` inserts a key into hand
+#: (hand's own CVs there), sets its tension to arm's 0, then snaps the new key onto arm's end.
+HAND_ON_ARM = """\
+inbetween: 1
+canvas: {width: 64, height: 48}
+timing: {frames: [0, 8]}
+curves:
+  arm:
+    keys:
+      - {t: 0, cvs: [[4, 40], [10, 30], [20, 24], [30, 20]]}
+      - {t: 4, cvs: [[4, 40], [12, 28], [22, 22], [32, 16]]}
+      - {t: 8, cvs: [[4, 40], [10, 28], [20, 20], [30, 14]]}
+  hand:
+HAND
+constraints:
+  - {name: hand-on-arm, kind: point, a: {curve: hand, at: start}, b: {curve: arm, at: end}}
+"""
+K0 = "{t: 0, cvs: [[30, 20], [40, 18], [50, 18], [60, 20]]}"
+K8 = "{t: 8, cvs: [[30, 14], [40, 10], [50, 10], [60, 12]], tension: 0.5}"
+#: the key `fix` inserts (hand's own CVs at t=4; snap then moves CV 0 onto arm's end)
+K4 = "{t: 4, cvs: [[32.0, 16.0], [40, 14], [50, 14], [60, 16]]}"
+
+LAYOUTS = {
+    "flow-one-line": f"    keys: [{K0}, {K8}]",
+    "flow-lines": f"    keys: [\n      {K0},\n      {K8},\n    ]",
+    "flow-lines-comments": f"    keys: [\n      # first\n      {K0},\n      # last\n      {K8}\n    ]",
+    "inline-comments": f"    keys:\n      # the first drawing\n      - {K0}  # start\n"
+    f"      # the last drawing: more tension\n      - {K8}  # end\n    # after the keys",
+    "block-comments": "    keys:\n      # the first drawing\n      - t: 0\n        cvs: [[30, 20], [40, 18], [50, 18], [60, 20]]\n"
+    "      # the last drawing\n      - t: 8  # end\n        cvs:\n          - [30, 14]\n          - [40, 10]\n"
+    "          - [50, 10]\n          - [60, 12]\n        tension: 0.5",
+}
+
+
+def fixed_text(tmp_path: Path, text: str, name: str = "scene.yaml") -> str:
+    """``inbetween fix`` on ``text``: exit 0, the fixed scene validates with exit 0; its text, bytes as written."""
+    scene, out = tmp_path / name, tmp_path / ("fixed" + Path(name).suffix)
+    scene.write_bytes(text.encode())
+    code, printed = run("fix", str(scene), "-o", str(out))
+    assert code == 0, printed
+    assert "hand t=4 key: (none) → inserted with hand's own CVs at t=4" in printed
+    assert "hand t=8 tension: 0.5 → 0" in printed
+    assert run("validate", str(out))[0] == 0
+    return out.read_bytes().decode()
+
+
+def changed_lines(before: str, after: str) -> tuple[list[str], list[str]]:
+    """Lines only in ``before``, lines only in ``after`` (in order)."""
+    import difflib
+
+    diff = list(difflib.ndiff(before.splitlines(), after.splitlines()))
+    return [d[2:] for d in diff if d.startswith("- ")], [d[2:] for d in diff if d.startswith("+ ")]
+
+
+@pytest.mark.parametrize("layout", list(LAYOUTS))
+def test_fix_inserts_a_key_in_the_layout_of_its_neighbours(tmp_path: Path, layout: str) -> None:
+    text = HAND_ON_ARM.replace("HAND", LAYOUTS[layout])
+    after = fixed_text(tmp_path, text)
+    gone, added = changed_lines(text, after)
+    # only the tension and the new key: every comment and every other line is kept
+    assert all("0.5" in g for g in gone), gone
+    assert all("0.5" not in a for a in added), added
+    if layout == "flow-one-line":
+        assert added == [f"    keys: [{K0}, {K4}, {K8.replace('0.5', '0')}]"]
+        return
+    lines = after.splitlines()
+    new = next(i for i, line in enumerate(lines) if "t: 4" in line and "[32.0, 16.0]" in line)
+    assert lines[new].strip() in (K4, K4 + ",", "- " + K4), lines[new]  # a line of its own
+    assert lines[new].startswith("      ") and not lines[new].startswith(
+        "       "
+    )  # as indented as the others
+    # the comments that lead the t=8 key still lead it: the new key goes above them
+    assert "t: 8" in lines[new + 1] or lines[new + 1].strip().startswith("#"), lines[new : new + 3]
+    assert "t: 0" in lines[new - 1] or "[30, 20]" in lines[new - 1], lines[new - 2 : new + 1]
+
+
+def test_fix_keeps_crlf_line_endings(tmp_path: Path) -> None:
+    text = HAND_ON_ARM.replace("HAND", LAYOUTS["block-comments"]).replace("\n", "\r\n")
+    after = fixed_text(tmp_path, text)
+    assert after.count("\n") == after.count("\r\n") == text.count("\r\n") + 1  # one line more, no bare LF
+    assert "\r\n      - {t: 4, cvs: [[32.0, 16.0]" in after
+
+
+def test_fix_keeps_a_json_scene_json(tmp_path: Path) -> None:
+    import yaml
+
+    data = yaml.safe_load(HAND_ON_ARM.replace("HAND", LAYOUTS["flow-one-line"]))
+    text = json.dumps(data, indent=2) + "\n"
+    after = fixed_text(tmp_path, text, "scene.json")
+    fixed = json.loads(after)  # still JSON
+    hand = fixed["curves"]["hand"]["keys"]
+    assert [k["t"] for k in hand] == [0, 4, 8]
+    assert hand[1] == {"t": 4, "cvs": [[32, 16], [40, 14], [50, 14], [60, 16]]} and hand[2]["tension"] == 0
+    gone, added = changed_lines(text, after)
+    assert gone == ['          "tension": 0.5']
+    assert added == [
+        '        {"t": 4, "cvs": [[32.0, 16.0], [40, 14], [50, 14], [60, 16]]},',
+        '          "tension": 0',
+    ]
+
+
+def test_fix_inserts_into_the_curves_that_take_the_timing(tmp_path: Path) -> None:
+    """finger takes hand's timing: the key inserted into hand is inserted into finger too (cvs only)."""
+    finger = "  finger:\n    basis: polyline\n    timing_of: hand\n    keys:\n      - cvs: [[60, 20], [62, 22]]\n      - cvs: [[60, 12], [62, 14]]\n"
+    text = HAND_ON_ARM.replace("HAND", LAYOUTS["flow-one-line"]).replace(
+        "constraints:", finger + "constraints:"
+    )
+    scene, out = tmp_path / "scene.yaml", tmp_path / "fixed.yaml"
+    scene.write_text(text)
+    code, printed = run("fix", str(scene), "-o", str(out))
+    assert code == 0, printed
+    assert (
+        "finger t=4 key: (none) → inserted with finger's own CVs at t=4 (hand-on-arm: finger takes hand's timing (timing_of)"
+        in printed
+    )
+    assert (
+        "      - cvs: [[60, 20], [62, 22]]\n      - {cvs: [[60, 16], [62, 18]]}\n      - cvs: [[60, 12]"
+        in out.read_text()
+    )
+    assert run("validate", str(out))[0] == 0
+
+
+def test_fix_edits_the_timing_a_curve_takes(tmp_path: Path) -> None:
+    """hand takes wrist's timing (no t, no tension of its own): the edits go to wrist's keys, hand gets cvs only."""
+    hand = (
+        "    basis: polyline\n    keys:\n      - {t: 0, cvs: [[60, 20], [62, 22]]}\n"
+        "      - {t: 8, cvs: [[60, 12], [62, 14]], tension: 0.5}\n"
+        "  hand:\n    timing_of: wrist\n    keys:\n      - cvs: [[30, 20], [40, 18], [50, 18], [60, 20]]\n"
+        "      - cvs: [[30, 14], [40, 10], [50, 10], [60, 12]]"
+    )
+    text = HAND_ON_ARM.replace("  hand:\nHAND", "  wrist:\n" + hand)
+    scene, out = tmp_path / "scene.yaml", tmp_path / "fixed.yaml"
+    scene.write_text(text)
+    code, printed = run("fix", str(scene), "-o", str(out))
+    assert code == 0, printed
+    assert (
+        "wrist t=8 tension: 0.5 → 0 (hand-on-arm: edits wrist, whose timing hand takes (timing_of), the dependent (a) side)"
+        in printed
+    )
+    assert "wrist t=4 key: (none) → inserted with wrist's own CVs at t=4" in printed
+    after = out.read_text()
+    assert (
+        "      - {t: 4, cvs: [[60, 16], [62, 18]]}\n      - {t: 8, cvs: [[60, 12], [62, 14]], tension: 0}\n"
+        in after
+    )
+    assert (
+        "[60, 20]]\n      - {cvs: [[32.0, 16.0], [40, 14], [50, 14], [60, 16]]}\n      - cvs: [[30, 14]"
+        in after
+    )
+    assert run("validate", str(out))[0] == 0
