@@ -347,7 +347,8 @@ def _whole(op: OverlayPart, frame: Frame, rig: Rig, cvs: dict[str, Array], r: fl
         text = f"{part.kind}: depth {r:.1f} px"
     else:
         text = f"{part.kind}: {r:.3g} {part.unit}"
-    x, y = _top(path)
+    marker = part.marker  # a part on a stretch (coincide) is labelled there, else at the top
+    x, y = _top(path) if marker is None else _side(rig, cvs, marker, 0, 0.0)[:2]
     out.items.append(_Item(float(x), float(y), ok, op.constraint, text, f"{op.constraint}: {op.label}"))
 
 

@@ -44,9 +44,9 @@ class Model(BaseModel):
     @classmethod
     def _known_fields(cls, data: Any) -> Any:
         if isinstance(data, dict):
-            allowed = sorted(cls.model_fields)
+            allowed = sorted(f.alias or n for n, f in cls.model_fields.items())  # as the file spells them
             for key in data:
-                if key not in cls.model_fields:
+                if key not in allowed:
                     close = difflib.get_close_matches(str(key), allowed, n=1, cutoff=0.6)
                     hint = f"did you mean {close[0]!r}?" if close else "expected one of " + ", ".join(allowed)
                     raise PydanticCustomError(
@@ -422,6 +422,42 @@ class ContactConstraint(_Constraint):
     )
 
 
+class CurveRange(Model):
+    """A stretch of a curve: the parameters from ``from`` to ``to`` (``to < from`` runs it backwards).
+
+    Each end is a global parameter in ``[0, segments]``, ``start``, ``end`` or
+    ``{segment: i, u: s}``. A range on a closed curve does not run past its start.
+    """
+
+    curve: str = Field(description="Curve name.")
+    from_: Param = Field(alias="from", description="Where the stretch starts (λ = 0).")
+    to: Param = Field(description="Where the stretch ends (λ = 1); before from runs it backwards.")
+
+    @field_validator("from_", "to", mode="before")
+    @classmethod
+    def _param_shape(cls, value: Any) -> Any:
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, (int, float, str, dict))
+            or (isinstance(value, str) and value not in ("start", "end"))
+            or (isinstance(value, dict) and set(value) != {"segment", "u"})
+        ):
+            raise PydanticCustomError(
+                "param",
+                "expected a parameter in [0, segments], start, end or {segment: i, u: s}, got {value}",
+                {"value": repr(value)},
+            )
+        return value
+
+
+class CoincideConstraint(_Constraint):
+    """``a``'s stretch lies on ``b``'s, point by point: ``a(λ) = b(λ)`` for λ in [0, 1] along both ranges."""
+
+    kind: Literal["coincide"]
+    a: CurveRange
+    b: CurveRange
+
+
 class FilletConstraint(_Constraint):
     """``joiner`` starts on ``a`` and ends on ``b``, tangent to both (eq. 4.8)."""
 
@@ -486,6 +522,7 @@ Constraint = Annotated[
         AboveConstraint,
         BelowConstraint,
         ContactConstraint,
+        CoincideConstraint,
         FilletConstraint,
         TJunctionConstraint,
         IntersectionConstraint,
@@ -507,6 +544,7 @@ CONSTRAINT_KINDS = (
     "above",
     "below",
     "contact",
+    "coincide",
     "fillet",
     "t-junction",
     "intersection",

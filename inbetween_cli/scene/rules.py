@@ -12,7 +12,7 @@ from types import SimpleNamespace
 from typing import Any
 
 from ..geom.basis import CurveBasis
-from .model import TIMING_FIELDS, Curve, CurveRef, Scene, SegmentParam
+from .model import TIMING_FIELDS, Curve, CurveRange, CurveRef, Scene, SegmentParam
 
 # names, indices, and the key times (floats) of a moving parameter
 Path = tuple[str | int | float, ...]
@@ -188,8 +188,25 @@ def _check_name(scene: Scene, name: str, path: Path) -> list[tuple[Path, str]]:
     return [(path, f"unknown curve {name!r}; {hint}")]
 
 
-def _check_ref(scene: Scene, ref: CurveRef, path: Path) -> list[tuple[Path, str]]:
+def _check_range(scene: Scene, ref: CurveRange, path: Path) -> list[tuple[Path, str]]:
+    """A range's ends inside its curve's parameter domain, and different."""
+    segments = curve_basis(scene.curves[ref.curve]).segments
+    ends = []
+    for field, at in (("from", ref.from_), ("to", ref.to)):
+        try:
+            ends.append(sum(resolve_param(at, segments)))
+        except ValueError as err:
+            return [(path + (field,), str(err))]
+    if ends[0] == ends[1]:
+        why = f"an empty range: from and to are both parameter {ends[0]:g}; give two different parameters"
+        return [(path + ("to",), why)]
+    return []
+
+
+def _check_ref(scene: Scene, ref: CurveRef | CurveRange, path: Path) -> list[tuple[Path, str]]:
     bad = _check_name(scene, ref.curve, path + ("curve",))
+    if not bad and isinstance(ref, CurveRange):  # a stretch (coincide's a and b)
+        return _check_range(scene, ref, path)
     if bad or not hasattr(ref, "at"):  # a whole curve (contact's a and b) has no parameter
         return bad
     segments = curve_basis(scene.curves[ref.curve]).segments

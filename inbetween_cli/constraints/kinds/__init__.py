@@ -5,10 +5,11 @@ Importing this package registers every built-in kind (see :mod:`.base`).
 
 from __future__ import annotations
 
-from . import angle, area, contact, derivative, distance, inclusion, point, side
+from . import angle, area, coincide, contact, derivative, distance, inclusion, point, side
 from .angle import AnglePart
 from .area import AreaPart
 from .base import PART_KINDS, SCENE_KINDS, LinearMap, NoParams, PairPart, Part, expands, register
+from .coincide import CoincidePart
 from .contact import ContactPart, ContactTangentPart
 from .derivative import DerivativePart
 from .distance import DistancePart
@@ -25,6 +26,7 @@ __all__ = [
     "ContactTangentPart",
     "AnglePart",
     "AreaPart",
+    "CoincidePart",
     "DerivativePart",
     "DistancePart",
     "InclusionPart",
@@ -38,6 +40,7 @@ __all__ = [
     "SidePart",
     "angle",
     "area",
+    "coincide",
     "contact",
     "derivative",
     "distance",
