@@ -134,18 +134,49 @@ def bezier_refine_matrix(
         )
     segments = segment_count(degree, count, closed)
     cuts = _normalise_splits(splits, segments)
-    rows: list[Array] = []
+    pieces: list[tuple[int, float, float]] = []
     for seg in range(segments):
-        cols = (degree * seg + np.arange(degree + 1)) % count
         bounds = [0.0, *cuts.get(seg, []), 1.0]
-        for a, b in zip(bounds[:-1], bounds[1:], strict=True):
-            sub = subsegment_matrix(degree, a, b)
-            block = np.zeros((degree + 1, count))
-            for j, c in enumerate(cols.tolist()):
-                block[:, c] += sub[:, j]
-            if not closed and not rows:
-                rows.append(block[:1])
-            rows.append(block[:degree] if closed else block[1:])
+        pieces += [(seg, a, b) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
+    return bezier_pieces_matrix(degree, count, closed, pieces)
+
+
+def bezier_pieces_matrix(
+    degree: int, count: int, closed: bool, pieces: Sequence[tuple[int, float, float]]
+) -> Array:
+    """A piecewise Bézier made of pieces of the segments of another (exact).
+
+    Parameters
+    ----------
+    degree, count, closed
+        Degree ``d``, CV count ``n`` and closure of the curve the pieces are cut from
+        (``d·S + 1`` CVs open, ``d·S`` closed).
+    pieces : sequence of (int, float, float)
+        ``(segment, a, b)``: the part of that segment from local parameter ``a`` to ``b``
+        (``b < a`` runs it backwards), in order; each piece must end where the next one
+        starts (for a closed result, the last where the first starts).
+
+    Returns
+    -------
+    ndarray, shape (d·P + 1, n) open or (d·P, n) closed
+        ``A`` with ``A @ cvs`` the CVs of the curve made of the ``P`` pieces; piece ``i``
+        is its segment ``i``, CVs the blossoms ``P(a^{d-j}, b^j)``.
+    """
+    from .bezier import segment_count
+
+    segments = segment_count(degree, count, closed)
+    rows: list[Array] = []
+    for seg, a, b in pieces:
+        if not 0 <= int(seg) < segments:
+            raise ValueError(f"segment {seg} does not exist: the curve has {segments} segments")
+        cols = (degree * int(seg) + np.arange(degree + 1)) % count
+        sub = subsegment_matrix(degree, float(a), float(b))
+        block = np.zeros((degree + 1, count))
+        for j, c in enumerate(cols.tolist()):
+            block[:, c] += sub[:, j]
+        if not closed and not rows:
+            rows.append(block[:1])
+        rows.append(block[:degree] if closed else block[1:])
     return np.concatenate(rows, axis=0)
 
 
