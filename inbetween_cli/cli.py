@@ -101,6 +101,7 @@ def main() -> None:
     inbetween import SVG -o SCENE   make a scene from key drawings (Inkscape layers)
     inbetween sheet SCENE -o PNG    draw the frames on one contact sheet
     inbetween sweep SCENE -o MESH   write the surfaces the curves sweep (OBJ, glTF, STL)
+    inbetween surfaces SCENE -o DIR write the animated surfaces' meshes per frame
     inbetween report merge DIR...   combine the reports of shards
     inbetween schema                print the scene file's JSON Schema
     """
@@ -959,6 +960,90 @@ def sweep(
             note = f", {s.fallback} normals from faces (degenerate tangents)" if s.fallback else ""
             click.echo(f"{s.name}: {m} × {n} vertices, {s.faces.shape[0]} triangles{note}", err=True)
         click.echo(f"wrote {out_file}" + (f" and {preview}" if preview else ""), err=True)
+
+
+@main.command("surfaces")
+@click.argument("scene", type=click.Path(dir_okay=False))
+@click.option(
+    "-o", "--output", "out_dir", required=True, type=click.Path(file_okay=False), help="Folder to write."
+)
+@click.option(
+    "--format",
+    "fmt",
+    type=click.Choice(["obj", "glb", "stl"]),
+    default="obj",
+    show_default=True,
+    help="Mesh format of frame_NNNN files.",
+)
+@click.option(
+    "--samples",
+    type=click.IntRange(1, 10_000),
+    default=None,
+    help="Mesh samples per segment in u and v (+1 where open)  [default: 8]",
+)
+@click.option("--frames", "frames", default=None, metavar="A:B", help="Only frames A..B (inclusive).")
+@click.option("--strict", is_flag=True, help="Exit 1 unless every surface constraint is guaranteed.")
+@click.option("--force", is_flag=True, help="Overwrite existing files in DIR.")
+@click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors.")
+def surfaces_command(
+    scene: str,
+    out_dir: str,
+    fmt: str,
+    samples: int | None,
+    frames: str | None,
+    strict: bool,
+    force: bool,
+    quiet: bool,
+) -> None:
+    """Write SCENE's animated surfaces: one mesh per frame, areas, volumes and ties.
+
+    Every frame's surfaces go to DIR/frame_NNNN.obj (or .glb, .stl), and
+    DIR/surfaces.json holds each surface's area (and enclosed volume) per frame and
+    each surface constraint's criteria and verdict. Exit status 0 when written; 1
+    when a surface constraint is violated (or, with --strict, not guaranteed); 2
+    for invalid input or output that cannot be written (then nothing is written).
+    """
+    import os
+
+    from .outfolder.atomic import ensure_dir, write_atomic
+    from .scene.load import read_scene
+    from .surface import frames as animated
+
+    first, last = _frames_option(frames)
+    try:
+        loaded = read_scene(scene)
+        result = animated.build(loaded, "." + fmt, samples, first, last)
+        existing = sorted(n for n in result.files if os.path.exists(os.path.join(out_dir, n)))
+        if existing and not force:
+            raise click.UsageError(
+                f"{os.path.join(out_dir, existing[0])} exists; use --force to overwrite it"
+            )
+        ensure_dir(out_dir)
+        for name, data in result.files.items():
+            write_atomic(os.path.join(out_dir, name), data)
+    except InbetweenError as err:
+        _fail(err)
+    if not quiet:
+        for name, m in result.measures.items():
+            nu, nv = result.grids[name]
+            line = f"{name}: {nu} × {nv} vertices, area {m.area.min():.6g}..{m.area.max():.6g}"
+            if m.volume is not None:
+                line += f", volume {m.volume.min():.6g}..{m.volume.max():.6g}"
+            click.echo(line + " (measured)", err=True)
+        for r in result.ties:
+            click.echo(
+                f"{r.name}: {r.verdict} (max residual {r.max_residual:.3g}, tolerance {r.tolerance:.3g})",
+                err=True,
+            )
+        click.echo(
+            f"wrote {_count(result.frames.size, 'frame')} and {animated.SUMMARY} to {out_dir}", err=True
+        )
+    bad = [
+        r
+        for r in result.ties
+        if r.verdict in ("violated", "broken-at-keys") or (strict and r.verdict != "guaranteed")
+    ]
+    sys.exit(EXIT_CONSTRAINT if bad else EXIT_OK)
 
 
 def _times_option(value: str | None) -> list[float] | None:

@@ -553,6 +553,93 @@ CONSTRAINT_KINDS = (
 )
 
 
+# --- surfaces (thesis §7.5) -------------------------------------------------------------
+
+
+class PatchKey(Model):
+    """A surface drawn at one key time: a grid of 3D CVs, rows × columns."""
+
+    t: Number = Field(description="Key time in frames (need not be whole).")
+    cvs: list[list[list[Number]]] = Field(
+        description="Control vertices as rows of [x, y, z]: the same rows × columns at every key. Rows run "
+        "along u, columns along v: S(u, v) = Σ B_r(u) B_c(v) cvs[r][c]."
+    )
+    tension: Unit = Field(0.0, description="Kochanek–Bartels tension τ (1: zero tangents).")
+    continuity: Unit = Field(0.0, description="Kochanek–Bartels continuity χ (-1: corner).")
+    bias: Unit = Field(0.0, description="Kochanek–Bartels bias β (-1 ahead, 1 behind).")
+    ease_in: Ease = Field(0.0, description="Slow down into this key (0 none, 1 stop).")
+    ease_out: Ease = Field(0.0, description="Slow start out of this key (0 none, 1 from rest).")
+
+
+class PatchStyle(Model):
+    """How a surface's mesh and its x-y wireframe look."""
+
+    color: str | None = Field("#8899aa", description="Colour of the mesh (glTF material) and wireframe.")
+    iso: tuple[
+        Annotated[int, Field(strict=True, ge=0, le=1000)], Annotated[int, Field(strict=True, ge=0, le=1000)]
+    ] = Field((4, 4), description="Iso-lines per segment drawn in u and in v (the x-y wireframe).")
+
+    _colors = field_validator("color", mode="before")(_color)
+
+
+class PatchPoint(Model):
+    """The surface's point at ``(u, v)`` is the curve's point at ``at``."""
+
+    kind: Literal["point"]
+    name: str | None = Field(None, description="Name in the report; default kind + index.")
+    uv: tuple[Number, Number] = Field(description="Where on the surface: (u, v) in [0, rows' segments] × [0, columns' segments].")
+    curve: str = Field(description="Curve name (3D CVs).")
+    at: Param = Field(description="Where on the curve.")
+    tolerance: Positive | None = Field(None, description="Tolerance in scene units.")
+
+
+class PatchIso(Model):
+    """The iso-line ``u = value`` (or ``v = value``) of the surface is the curve, CV for CV.
+
+    The curve has the basis of that direction (kind, degree, CV count, closure). At a
+    boundary (``u: start``, ``v: end``) it is the patch's boundary curve.
+    """
+
+    kind: Literal["iso"]
+    name: str | None = Field(None, description="Name in the report; default kind + index.")
+    u: Number | Literal["start", "end"] | None = Field(None, description="The iso-line u = this (a curve along v).")
+    v: Number | Literal["start", "end"] | None = Field(None, description="The iso-line v = this (a curve along u).")
+    curve: str = Field(description="Curve name (3D CVs).")
+    tolerance: Positive | None = Field(None, description="Tolerance in scene units.")
+
+
+PatchConstraint = Annotated[Union[PatchPoint, PatchIso], Field(discriminator="kind")]
+
+
+class Patch(Model):
+    """A tensor-product surface drawn at a few keys, every CV on its own trajectory (§7.5)."""
+
+    basis: Literal["bezier", "bspline"] = Field("bezier", description="Basis in both directions.")
+    degree: Annotated[int, Field(strict=True, ge=1, le=12)] | tuple[
+        Annotated[int, Field(strict=True, ge=1, le=12)], Annotated[int, Field(strict=True, ge=1, le=12)]
+    ] = Field(3, description="Degree in u (rows) and v (columns): one number for both, or [du, dv].")
+    closed: Annotated[bool, Field(strict=True)] | tuple[
+        Annotated[bool, Field(strict=True)], Annotated[bool, Field(strict=True)]
+    ] = Field(False, description="Closed (periodic) in u and in v: one value for both, or [u, v].")
+    style: PatchStyle = PatchStyle()
+    interpolation: InterpolationOverride = InterpolationOverride()
+    keys: list[PatchKey] = Field(min_length=1)
+    constraints: list[PatchConstraint] = Field(
+        default_factory=list,
+        description="Linear ties to curves at fixed parameters: a point, an iso-line or a boundary curve.",
+    )
+
+    @property
+    def degrees(self) -> tuple[int, int]:
+        """``(du, dv)``."""
+        return (self.degree, self.degree) if isinstance(self.degree, int) else self.degree
+
+    @property
+    def closures(self) -> tuple[bool, bool]:
+        """``(closed in u, closed in v)``."""
+        return (self.closed, self.closed) if isinstance(self.closed, bool) else self.closed
+
+
 class Scene(Model):
     """A scene file, format version 1."""
 
@@ -570,6 +657,11 @@ class Scene(Model):
     )
     curves: dict[Annotated[str, Field(pattern=CURVE_NAME)], Curve] = Field(min_length=1)
     constraints: list[Constraint] = Field(default_factory=list)
+    surfaces: dict[Annotated[str, Field(pattern=CURVE_NAME)], Patch] = Field(
+        default_factory=dict,
+        description="Animated tensor-product surfaces (Bézier or B-spline patches): `inbetween surfaces` "
+        "writes their meshes, areas and volumes per frame.",
+    )
     #: What ``correspond: refine`` did when loading: ``{curve: (KeyChange, ...)}`` (see
     #: :func:`inbetween_cli.scene.load.refinements`); not part of the file.
     _refined: dict[str, Any] = PrivateAttr(default_factory=dict)

@@ -572,6 +572,9 @@ def check_parts(
         curves={n: c for n, c in scene.curves.items() if n not in bad}, interpolation=scene.interpolation
     )
     out.extend(check_cyclic(healthy, timing))
+    from .surfaces import check_surfaces  # the surfaces' own rules (they use this module's)
+
+    out.extend(check_surfaces(scene, timing, bad))
     for index, constraint in constraints:
         if not _curve_names(constraint) & bad:
             out.extend(check_constraint(scene, index, constraint))

@@ -17,17 +17,47 @@ glTF and STL are written by trimesh (the ``mesh`` extra: ``pip install
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Sequence
+from typing import Any, Protocol
+
+import numpy as np
+from numpy.typing import NDArray
 
 from ..errors import RenderError
-from .sweep import Surface
 
 FORMATS = (".obj", ".glb", ".stl")
 
+#: The OBJ header of a swept surface.
+SWEEP_HEADER = "# inbetween sweep: S(u, t) on a grid, t outer, u inner"
 
-def obj_bytes(surfaces: list[Surface]) -> bytes:
+
+class Surface(Protocol):
+    """What the writers need of a mesh: a swept surface, or an animated surface at one frame."""
+
+    @property
+    def name(self) -> str:
+        """Object, mesh and node name."""
+        ...
+
+    @property
+    def vertices(self) -> NDArray[np.float64]:
+        """Shape (V, 3)."""
+        ...
+
+    @property
+    def vertex_normals(self) -> NDArray[np.float64]:
+        """Unit normals, shape (V, 3)."""
+        ...
+
+    @property
+    def faces(self) -> NDArray[np.int64]:
+        """Triangles as vertex indices, shape (F, 3)."""
+        ...
+
+
+def obj_bytes(surfaces: Sequence[Surface], header: str = SWEEP_HEADER) -> bytes:
     """Wavefront OBJ text of the surfaces (UTF-8)."""
-    lines = ["# inbetween sweep: S(u, t) on a grid, t outer, u inner"]
+    lines = [header]
     base = 0
     for s in surfaces:
         lines.append(f"o {s.name}")
@@ -62,7 +92,7 @@ def _mesh(surface: Surface) -> Any:
     )
 
 
-def glb_bytes(surfaces: list[Surface]) -> bytes:
+def glb_bytes(surfaces: Sequence[Surface]) -> bytes:
     """Write glTF 2.0 binary: one named mesh and node per surface."""
     trimesh = _trimesh()
     scene = trimesh.Scene()
@@ -72,7 +102,7 @@ def glb_bytes(surfaces: list[Surface]) -> bytes:
     return data
 
 
-def stl_bytes(surfaces: list[Surface]) -> bytes:
+def stl_bytes(surfaces: Sequence[Surface]) -> bytes:
     """Binary STL of all surfaces' triangles."""
     trimesh = _trimesh()
     mesh = trimesh.util.concatenate([_mesh(s) for s in surfaces]) if len(surfaces) > 1 else _mesh(surfaces[0])
@@ -80,10 +110,10 @@ def stl_bytes(surfaces: list[Surface]) -> bytes:
     return data
 
 
-def encode(surfaces: list[Surface], suffix: str) -> bytes:
-    """The file's bytes for an extension in :data:`FORMATS`."""
+def encode(surfaces: Sequence[Surface], suffix: str, header: str = SWEEP_HEADER) -> bytes:
+    """The file's bytes for an extension in :data:`FORMATS` (``header``: the OBJ's first line)."""
     if suffix == ".obj":
-        return obj_bytes(surfaces)
+        return obj_bytes(surfaces, header)
     if suffix == ".glb":
         return glb_bytes(surfaces)
     if suffix == ".stl":
