@@ -410,3 +410,24 @@ def test_coincidence_at_the_keys_holds_on_every_frame(data: dict[str, Any]) -> N
     scale = 1e-9 * 550
     assert part.worst_key_residual < scale
     assert part.max_residual < scale and np.all(part.frame_residuals < scale)
+
+
+def test_curves_of_different_degree() -> None:
+    """A polyline's segment on a straight cubic whose CVs are evenly spaced: equal cubics in λ (one is linear)."""
+    ends = {
+        0: ([100.0, 100.0], [400.0, 160.0]),
+        24: ([120.0, 300.0], [380.0, 120.0]),
+        48: ([90.0, 200.0], [500.0, 220.0]),
+    }
+    curves = {
+        "rail": {"keys": S.keys({t: np.linspace(p, q, 4) for t, (p, q) in ends.items()})},
+        "bar": {
+            "basis": "polyline",
+            "keys": S.keys({t: np.array([p, q, [0.0, 0.0]]) for t, (p, q) in ends.items()}),
+        },
+    }
+    r = check(S.scene(curves, [coincide((0, 1), (0, 1), "bar", "rail")]), every=4)
+    (part,) = r.parts
+    assert "not whole segments of one degree" in part.criteria["linear"].reason
+    assert "agree at 4 points" in part.criteria["linear"].reason
+    assert r.verdict == "guaranteed" and part.max_residual < EXACT

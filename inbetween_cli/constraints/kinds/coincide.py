@@ -110,12 +110,13 @@ def pieces(a: Stretch, b: Stretch) -> list[tuple[float, float]]:
 
 
 def sampled_rows(
-    ba: CurveBasis, a: Stretch, bb: CurveBasis, b: Stretch, per_piece: int
+    ba: CurveBasis, a: Stretch, bb: CurveBasis, b: Stretch, per_piece: int, chebyshev: bool = False
 ) -> tuple[Array, Array, Array]:
-    """Rows of both sides at ``per_piece`` values of ``λ`` on every piece.
+    """Rows of both sides at ``per_piece`` values of ``λ`` on every piece, its ends included.
 
-    With ``per_piece = D + 1`` (Chebyshev–Lobatto points of each piece) these are the
-    rows of the linear map; with :data:`SAMPLES` (equally spaced) the residual's.
+    Equally spaced: the residual's (:data:`SAMPLES` per piece). Chebyshev–Lobatto
+    points, ``D + 1`` per piece: the rows of the linear map (well conditioned for any
+    degree up to 12).
 
     Returns
     -------
@@ -125,10 +126,10 @@ def sampled_rows(
     """
     lams, ra, rb = [], [], []
     for lam0, lam1 in pieces(a, b):
-        if per_piece == SAMPLES:
-            x = np.linspace(0.0, 1.0, per_piece)
-        else:
+        if chebyshev:
             x = (1.0 - np.cos(np.pi * np.arange(per_piece) / (per_piece - 1))) / 2
+        else:
+            x = np.linspace(0.0, 1.0, per_piece)
         lam = lam0 + (lam1 - lam0) * x
         lams.append(lam)
         ra.append(a.rows(ba, a.segment(ba, lam0, lam1), lam))
@@ -256,7 +257,7 @@ class CoincidePart(Part[CoincideParams]):
         if whole_segments(ba, self.a, bb, self.b):
             ra, rb = piece_rows(ba, self.a), piece_rows(bb, self.b)
         else:
-            _, ra, rb = sampled_rows(ba, self.a, bb, self.b, max(ba.degree, bb.degree) + 1)
+            _, ra, rb = sampled_rows(ba, self.a, bb, self.b, max(ba.degree, bb.degree) + 1, chebyshev=True)
         ra, rb = distinct(ra, rb)
         dim = ev.rig.curves[self.a.curve].dim
         eye = np.eye(dim)
