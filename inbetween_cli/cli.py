@@ -319,8 +319,9 @@ def render(
     """Render SCENE's frames into DIR as frame_NNNN.svg / .png, with report.json and report.md.
 
     With several scenes, each renders into DIR/<scene name>/ (its file name without
-    the extension), one after another on the same workers, with one progress display
-    and a summary table; the exit status is the worst of all.
+    the extension), all on the same workers (the next scene's frames start while the
+    last ones of the scene before render), with one progress display and a summary
+    table; the exit status is the worst of all.
 
     Animated formats write one file each: animation.gif, animation.apng,
     animation.mp4 (the video extra), animation.json (Lottie) and index.html (a
@@ -380,31 +381,43 @@ def render(
         total = sum(int(p["job"].frames.shape[0]) for p in prepared)
         written = 0
         show = not quiet and sys.stderr.isatty()
+        if runner is None and many:  # one pool of worker processes for every scene
+            from .executors import LocalExecutor
+            from .pipeline import start_method
+
+            runner = LocalExecutor(settings["options"]["jobs"], start_method(), shared=True)
         with (
             click.progressbar(length=total, label="rendering", file=sys.stderr) if show else _no_bar() as bar
         ):
-            for p in prepared:
-                try:
-                    result = run(
-                        p["scene"],
-                        p["folder"],
-                        p["job"],
-                        progress=bar.update if show else None,
-                        executor=runner,
-                        **p["options"],
-                    )
-                except InbetweenError as err:
-                    if not many:
-                        raise
-                    _scene_problem(p["path"], err)
+            import functools
+            import threading
+
+            drawing = threading.Lock()  # the scenes' renders run on threads (Executor.in_turn)
+
+            def tick(n: int) -> None:
+                with drawing:
+                    bar.update(n)
+
+            tasks = [
+                functools.partial(
+                    run,
+                    p["scene"],
+                    p["folder"],
+                    p["job"],
+                    progress=tick if show else None,
+                    executor=runner,
+                    **p["options"],
+                )
+                for p in prepared
+            ]
+            outcomes = runner.in_turn(tasks) if runner is not None else ((t(), None) for t in tasks)
+            for p, (result, failure) in zip(prepared, outcomes, strict=True):
+                if failure is not None:
+                    if not many or not isinstance(failure, InbetweenError):
+                        raise failure
+                    _scene_problem(p["path"], failure)
                     rows.append((p["path"], int(p["job"].frames.shape[0]), None, EXIT_INPUT))
                     continue
-                except KeyboardInterrupt:
-                    click.echo(
-                        f"interrupted: the frames finished so far are in {p['folder']}; --resume completes them",
-                        err=True,
-                    )
-                    sys.exit(130)
                 report = p["checked"].report
                 rows.append((p["path"], int(p["job"].frames.shape[0]), report, _exit_code(report, strict)))
                 written += len(result.written)
@@ -419,7 +432,7 @@ def render(
             )
     except InbetweenError as err:
         _fail(err)
-    except KeyboardInterrupt:  # before the first render started (reading, checking)
+    except KeyboardInterrupt:  # reading, checking or rendering (every scene's render has stopped)
         click.echo(
             f"interrupted: the frames finished so far are in {out_dir}; --resume completes them", err=True
         )

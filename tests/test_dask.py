@@ -154,3 +154,26 @@ def test_scheduler_without_the_dask_executor_is_a_usage_error(tmp_path: Path) ->
     done = CliRunner().invoke(main, ["s.json", "-o", str(tmp_path / "out"), "--scheduler", "tcp://h:1"])
     assert done.exit_code == 2
     assert "--scheduler needs --executor dask" in done.output
+
+
+def test_many_scenes_share_the_cluster_and_write_the_bytes_of_local_renders(
+    tmp_path: Path, cluster: Any
+) -> None:
+    scenes = []
+    for name, frames in (("a", 20), ("b", 13)):
+        path = tmp_path / f"{name}.json"
+        path.write_text(
+            Scene.model_validate(stress_scene(n=4, k=7, frames=frames, width=64, height=48)).model_dump_json()
+        )
+        scenes.append(path)
+    out = tmp_path / "out"
+    args = [*map(str, scenes), "-o", str(out), "--executor", "dask", "--scheduler", cluster.scheduler_address]
+    done = CliRunner().invoke(main, [*args, "--format", "svg,png", "-q"])
+    assert done.exit_code in (0, 1), done.output
+    for scene in scenes:
+        alone = tmp_path / f"alone-{scene.stem}"
+        one = CliRunner().invoke(
+            main, [str(scene), "-o", str(alone), "--jobs", "1", "--format", "svg,png", "-q"]
+        )
+        assert one.exit_code == done.exit_code
+        assert files(out / scene.stem) == files(alone)
