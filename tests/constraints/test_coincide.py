@@ -431,3 +431,25 @@ def test_curves_of_different_degree() -> None:
     assert "not whole segments of one degree" in part.criteria["linear"].reason
     assert "agree at 4 points" in part.criteria["linear"].reason
     assert r.verdict == "guaranteed" and part.max_residual < EXACT
+
+
+def test_the_overlay_labels_the_middle_of_the_stretch() -> None:
+    """The sample's overlay: the nose tinted, and its tick at nose(0.5), the middle of the stretch."""
+    from inbetween_cli.pipeline import check as check_scene
+    from inbetween_cli.pipeline import overlay_plan, plan
+    from inbetween_cli.render.build import FrameBuilder
+
+    path = Path(__file__).resolve().parents[2] / "samples" / "coincide.yaml"
+    scene = read_scene(path).scene
+    job, rig = plan(scene, 0, 24), compile_scene(scene)
+    overlay = overlay_plan(scene, check_scene(scene, str(path), job, rig=rig), job, rig)
+    frames = list(FrameBuilder(scene, rig).frames(job.frames, job.times))
+    for frame in (0, 11, 24):
+        review = overlay.annotate(frames[frame], frame, float(job.times[frame]), rig)
+        label = "coincide: nose from 0 to 1 on snout from 1 to 2"
+        (tick,) = [g for g in review.glyphs if g.shape in ("tick", "cross") and label in g.title]
+        assert tick.shape == "tick"
+        nose = rig.cvs(np.array([float(job.times[frame])]))["nose"][0]
+        expected = rig.curves["nose"].basis.at(np.array([0.5])) @ nose
+        assert np.allclose([tick.x, tick.y], expected[0], atol=1e-9)
+        assert any(p.id == "tint coincide" for p in review.overlay)
