@@ -362,7 +362,7 @@ def render(
     }
     from .pipeline import render as run
 
-    runner = None
+    runner: Any = None  # an Executor, made here for several scenes or for Dask
     try:
         if executor == "dask":
             from .executors import DaskExecutor
@@ -418,6 +418,7 @@ def render(
                     _scene_problem(p["path"], failure)
                     rows.append((p["path"], int(p["job"].frames.shape[0]), None, EXIT_INPUT))
                     continue
+                assert result is not None
                 report = p["checked"].report
                 rows.append((p["path"], int(p["job"].frames.shape[0]), report, _exit_code(report, strict)))
                 written += len(result.written)
