@@ -25,7 +25,7 @@ from .constraints.parts import expand
 from .errors import RenderError
 from .executors import Executor, LocalExecutor
 from .limits import DEFAULT, LimitExceeded, Limits, exceeded
-from .outfolder.atomic import ensure_dir, sync_folder, write_atomic
+from .outfolder.atomic import Batch, ensure_dir
 from .outfolder.manifest import OutputFolder, file_sha256, sha256
 from .render.build import FrameBuilder
 from .render.frame import Frame, Marker
@@ -401,7 +401,12 @@ def _block_files(state: State, task: Block) -> Iterator[tuple[str, bytes]]:
 
 
 def _write_files(out_dir: str, files: Iterator[tuple[str, bytes]] | list[tuple[str, bytes]]) -> Done:
-    """Write ``files`` into ``out_dir`` (each atomically, the folders flushed once): ``(name, sha256)``.
+    """Write ``files`` into ``out_dir``: ``(name, sha256)`` of each, once it is on the disk.
+
+    Each file is written atomically and durably on a background thread
+    (:class:`~inbetween_cli.outfolder.atomic.Batch`) while the next one is made, and
+    the folders are flushed once at the end: the files returned are complete and
+    durable, bytes and renames.
 
     Raises
     ------
@@ -409,21 +414,18 @@ def _write_files(out_dir: str, files: Iterator[tuple[str, bytes]] | list[tuple[s
         A write fails (disk full, no permission); its ``done`` holds the files
         written before it.
     """
-    done: Done = []
+    names: dict[str, str] = {}
+    batch = Batch()
     try:
-        for name, data in files:
-            write_atomic(os.path.join(out_dir, *name.split("/")), data, sync=False)
-            done.append((name, sha256(data)))
+        with batch:
+            for name, data in files:
+                path = os.path.join(out_dir, *name.split("/"))
+                names[path] = name
+                batch.write(path, data)
     except RenderError as err:  # disk full, no permission: the files done so far are recorded
-        err.done = done  # type: ignore[attr-defined]  # read back with getattr by the caller
+        err.done = [(names[p], digest) for p, digest in batch.done]  # type: ignore[attr-defined]  # read back with getattr by the caller
         raise
-    finally:
-        if done:
-            sync_folder(out_dir)  # the renames of the block's files, flushed once
-            for sub in (OVERLAY_DIR, ONION_DIR):
-                if any(n.startswith(sub + "/") for n, _ in done):
-                    sync_folder(os.path.join(out_dir, sub))
-    return done
+    return [(names[p], digest) for p, digest in batch.done]
 
 
 def _render_block(state: State, task: Block) -> Done:
@@ -522,6 +524,11 @@ def render(
     first = int(job.frames[0]) if job.frames.shape[0] else 0
     last = int(job.frames[-1]) if job.frames.shape[0] else -1
     report_json = to_json(report).encode("utf-8") if report is not None else b""
+    drawn = ""  # the rasteriser, an input of every file drawn into pixels (--raster)
+    if any(f in RASTER_FORMATS for f in job.formats):
+        from .render import raster
+
+        drawn = f" raster={raster.chosen()}"
 
     def inputs(name: str) -> str:
         if name in animations:  # made from every frame of the job (and the player from the report)
@@ -534,6 +541,8 @@ def render(
             made = f"onion {onion}"
         else:
             made = "plain"
+        if name.endswith(".png") or animations.get(name) in RASTER_FORMATS:
+            made += drawn
         return sha256(f"{key}\n{name}\n{made}".encode())
 
     def names_of(number: int) -> list[str]:

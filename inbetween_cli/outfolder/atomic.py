@@ -8,6 +8,9 @@ writing many files into one folder (the frames of a block) may flush the folder 
 after them instead. Errors become :class:`~inbetween_cli.errors.RenderError` naming the
 file and the reason.
 
+:class:`Batch` writes a batch of files that way on a background thread, so the caller
+makes the next file (draws and encodes the next frame) while the disk flushes the last.
+
 ``INBETWEEN_NO_FSYNC=1`` in the environment skips both flushes (the writes stay atomic
 for a crash of the process, not for a power loss): for scratch output on a slow disk,
 where an ``fsync`` can cost more than drawing the frame.
@@ -20,10 +23,17 @@ so the umask is never read or changed. A file that is replaced keeps its mode.
 from __future__ import annotations
 
 import errno
+import hashlib
 import os
 import secrets
+import threading
+from collections import deque
+from typing import TYPE_CHECKING
 
 from ..errors import RenderError
+
+if TYPE_CHECKING:
+    from concurrent.futures import Future, ThreadPoolExecutor
 
 #: Temporaries are named ``.inbetween-XXXXXXXX.tmp``: never like a frame, and ignored.
 TMP_PREFIX, TMP_SUFFIX = ".inbetween-", ".tmp"
@@ -112,6 +122,106 @@ def write_atomic(path: str, data: bytes, *, sync: bool = True) -> None:
                 os.unlink(tmp)
             except OSError:
                 pass
+
+
+#: Files a :class:`Batch` holds at most while they wait for the disk.
+DEPTH = 4
+
+
+class Batch:
+    """Files written like :func:`write_atomic`, one after another, on a background thread.
+
+    Use as a context manager around a batch of files (the frames of a block). Each
+    :meth:`write` hands the bytes to one background thread, which writes the
+    temporary, flushes it to the disk, renames it over the target and takes its
+    SHA-256, in the order given, while the caller makes the next file: the flush,
+    disk time, overlaps the drawing and encoding of the next frame. At most ``depth``
+    files wait, so memory stays bounded and a disk slower than the caller slows the
+    caller down instead of piling up files. Leaving the block waits for every write,
+    flushes each folder the files went to once (:func:`sync_folder`), and raises the
+    first write's error (:class:`~inbetween_cli.errors.RenderError`), if any.
+
+    :attr:`done` lists ``(path, sha256)`` of the files complete, in the order given,
+    once the block is left: their bytes and their renames are then on the disk. It is
+    always a prefix of the files given: after a write fails, the ones after it are
+    not written. When the caller's code raises (an interrupt, an error making a
+    file), the writes not started are dropped, the one under way finishes, and the
+    folders of the files done are flushed before the exception goes on: no write
+    outlives the block (the folder's lock is still held), and the files done are
+    whole and durable.
+
+    Parameters
+    ----------
+    depth : int
+        Files waiting at most (written or being written).
+    """
+
+    def __init__(self, depth: int = DEPTH) -> None:
+        self.depth = max(1, depth)
+        self.done: list[tuple[str, str]] = []
+        self._pending: deque[Future[tuple[str, str] | None]] = deque()
+        self._failed = threading.Event()
+        self._pool: ThreadPoolExecutor | None = None
+
+    def __enter__(self) -> Batch:
+        from concurrent.futures import ThreadPoolExecutor  # only renders need it
+
+        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="inbetween-write")
+        return self
+
+    def _write(self, path: str, data: bytes) -> tuple[str, str] | None:
+        """On the background thread: one file, unless one before it failed."""
+        if self._failed.is_set():
+            return None
+        try:
+            write_atomic(path, data, sync=False)
+        except BaseException:
+            self._failed.set()
+            raise
+        return path, hashlib.sha256(data).hexdigest()
+
+    def _collect(self, wait: bool) -> None:
+        """Move the finished writes at the head of the queue to :attr:`done` (all, with ``wait``)."""
+        while self._pending and (wait or self._pending[0].done()):
+            made = self._pending.popleft().result()  # a write's error is raised here
+            if made is not None:
+                self.done.append(made)
+
+    def write(self, path: str, data: bytes) -> None:
+        """Queue ``data`` for ``path``; wait while ``depth`` files are waiting already.
+
+        Raises
+        ------
+        RenderError
+            An earlier write of the batch failed (disk full, no permission).
+        """
+        if self._pool is None:
+            raise RuntimeError("Batch.write outside its with block")
+        self._collect(wait=False)
+        while len(self._pending) >= self.depth:
+            made = self._pending.popleft().result()
+            if made is not None:
+                self.done.append(made)
+        self._pending.append(self._pool.submit(self._write, path, data))
+
+    def __exit__(self, kind: type[BaseException] | None, *exc: object) -> None:
+        pool, self._pool = self._pool, None
+        try:
+            if kind is None:
+                self._collect(wait=True)
+        finally:
+            if pool is not None:
+                if kind is not None or self._failed.is_set():
+                    self._failed.set()  # the writes not started are skipped
+                pool.shutdown(wait=True, cancel_futures=True)
+            for future in self._pending:  # after an error: keep what finished, raise nothing new
+                if future.done() and not future.cancelled() and future.exception() is None:
+                    made = future.result()
+                    if made is not None:
+                        self.done.append(made)
+            self._pending.clear()
+            for folder in dict.fromkeys(os.path.dirname(p) or "." for p, _ in self.done):
+                sync_folder(folder)
 
 
 def ensure_dir(path: str) -> None:

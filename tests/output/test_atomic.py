@@ -7,13 +7,16 @@ kernel applies the umask.
 
 from __future__ import annotations
 
+import hashlib
 import os
 import stat
+import threading
 from pathlib import Path
 from typing import Any
 
 import pytest
 
+from inbetween_cli.errors import RenderError
 from inbetween_cli.outfolder import atomic
 
 
@@ -131,3 +134,116 @@ def test_no_fsync_for_scratch_output(
     atomic.write_atomic(str(tmp_path / "a.txt"), b"x")
     assert recording.synced == ["rename"]
     assert (tmp_path / "a.txt").read_bytes() == b"x"
+
+
+# --- Batch: the writes of a block on a background thread ---------------------------------
+
+
+def test_a_batch_writes_in_order_flushes_each_file_before_its_rename_and_the_folder_once(
+    tmp_path: Path, recording: _Recording
+) -> None:
+    (tmp_path / "sub").mkdir()
+    paths = [str(tmp_path / f"frame_{i:04d}.svg") for i in range(5)] + [str(tmp_path / "sub" / "a.svg")]
+    with atomic.Batch(depth=2) as batch:
+        for i, path in enumerate(paths):
+            batch.write(path, f"<svg>{i}</svg>".encode())
+    assert [p for p, _ in batch.done] == paths
+    assert [d for _, d in batch.done] == [
+        hashlib.sha256(f"<svg>{i}</svg>".encode()).hexdigest() for i in range(6)
+    ]
+    folders = ["folder", "folder"] if os.name == "posix" else []  # the two folders, once each
+    assert recording.synced == ["file", "rename"] * 6 + folders
+    assert (tmp_path / "sub" / "a.svg").read_bytes() == b"<svg>5</svg>"
+    assert sorted(p.name for p in tmp_path.iterdir()) == [*(f"frame_{i:04d}.svg" for i in range(5)), "sub"]
+
+
+def test_the_caller_makes_the_next_file_while_the_last_one_is_flushed(
+    tmp_path: Path, recording: _Recording, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The first file's fsync waits until the caller has handed over the second: no deadlock."""
+    next_made = threading.Event()
+    seen: list[tuple[str, bool]] = []
+
+    def fsync(fd: int) -> None:
+        if not stat.S_ISDIR(os.fstat(fd).st_mode):
+            seen.append((threading.current_thread().name, next_made.wait(timeout=10)))
+        os.fsync(fd)
+
+    monkeypatch.setattr(recording, "fsync", fsync, raising=False)
+    with atomic.Batch(depth=2) as batch:
+        batch.write(str(tmp_path / "a.png"), b"a")
+        batch.write(str(tmp_path / "b.png"), b"b")  # returns while a.png is being flushed
+        next_made.set()
+    assert [ok for _, ok in seen] == [True, True]
+    assert all(name != threading.main_thread().name for name, _ in seen)
+    assert [os.path.basename(p) for p, _ in batch.done] == ["a.png", "b.png"]
+
+
+def test_a_failed_write_stops_the_batch_and_done_is_what_came_before(
+    tmp_path: Path, recording: _Recording, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def replace(src: str, dst: str) -> None:
+        if dst.endswith("c.png"):
+            raise OSError(28, "No space left on device")
+        recording.synced.append("rename")
+        os.replace(src, dst)
+
+    monkeypatch.setattr(recording, "replace", replace, raising=False)
+    batch = atomic.Batch(depth=8)
+    with pytest.raises(RenderError, match=r"c\.png: cannot write: no space left on device"):
+        with batch:
+            for name in "abcde":
+                batch.write(str(tmp_path / f"{name}.png"), name.encode())
+    assert [os.path.basename(p) for p, _ in batch.done] == ["a.png", "b.png"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.png", "b.png"]  # no temporary, nothing after c
+    assert recording.synced[-1] == ("folder" if os.name == "posix" else "rename")
+
+
+def test_an_interrupt_drops_the_writes_not_started_and_keeps_the_finished_ones(
+    tmp_path: Path, recording: _Recording, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Ctrl-C in the caller: the write under way finishes before the block is left, no later one starts."""
+    started = threading.Event()
+    batch = atomic.Batch(depth=8)
+
+    def fsync(fd: int) -> None:
+        if not stat.S_ISDIR(os.fstat(fd).st_mode) and len(recording.synced) == 2:  # the second file
+            started.set()
+            batch._failed.wait(timeout=10)  # until the interrupt has reached the batch
+        recording.synced.append("folder" if stat.S_ISDIR(os.fstat(fd).st_mode) else "file")
+        os.fsync(fd)
+
+    monkeypatch.setattr(recording, "fsync", fsync, raising=False)
+    with pytest.raises(KeyboardInterrupt):
+        with batch:
+            for name in "abcd":
+                batch.write(str(tmp_path / f"{name}.png"), name.encode())
+            assert started.wait(timeout=10)
+            raise KeyboardInterrupt
+    assert [os.path.basename(p) for p, _ in batch.done] == ["a.png", "b.png"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.png", "b.png"]  # c and d never started
+    assert recording.synced[-1] == ("folder" if os.name == "posix" else "rename")
+    assert not any(t.name.startswith("inbetween-write") for t in threading.enumerate())
+
+
+def test_a_render_flushes_its_frames_on_a_background_thread(
+    tmp_path: Path, recording: _Recording, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from inbetween_cli import pipeline
+    from inbetween_cli.scene.load import read_scene
+
+    threads: list[str] = []
+
+    def fsync(fd: int) -> None:
+        if not stat.S_ISDIR(os.fstat(fd).st_mode):
+            threads.append(threading.current_thread().name)
+        os.fsync(fd)
+
+    monkeypatch.setattr(recording, "fsync", fsync, raising=False)
+    text = (Path(__file__).resolve().parent.parent.parent / "samples" / "bouncing-ball.yaml").read_text()
+    scene = read_scene("ball.yaml", text).scene
+    result = pipeline.render(scene, str(tmp_path), pipeline.plan(scene, 0, 9, ("svg",)))
+    assert len(result.written) == 10
+    main = threading.main_thread().name
+    assert threads.count(main) == 2  # the manifest's two saves
+    assert len(threads) == 12 and all(t.startswith("inbetween-write") for t in threads if t != main)
