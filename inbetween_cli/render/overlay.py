@@ -24,6 +24,10 @@ are moved apart. A legend sits in the corner where the scene's key drawings leav
 the most room. Everything is a function of the scene and the frame: the same bytes
 whichever frames, shard or worker draws it.
 
+Each kind says which of these it draws (:attr:`~..constraints.kinds.base.Part.glyph`):
+``ends``, ``directions``, ``tint`` or ``closest`` (contact: both closest points, and
+the gap between them); a new kind picks one without a change here.
+
 The checker's results are read through the small accessors below (``_name`` ...), so
 a renamed attribute is a one-line change here.
 """
@@ -251,7 +255,7 @@ def _pair(
     if not _finite(pa, target):
         return
     text = ""
-    if kind in ("point", "distance"):
+    if part.glyph == "ends":
         if part.b.moving is None and not np.allclose(pa[:2], target[:2], atol=size / 4):
             out.glyphs.append(
                 FrameMarker(
@@ -387,9 +391,10 @@ def annotate(overlay: Overlay, frame: Frame, index: int, time: float, rig: Rig) 
     cvs = rig.cvs(np.array([time], dtype=np.float64)) if overlay.parts else {}
     for op in overlay.parts:
         r = float(op.residuals[index])
-        if isinstance(op.part, PairPart):
+        glyph = op.part.glyph
+        if glyph in ("ends", "directions"):
             _pair(op, rig, cvs, r, time, size, out)
-        elif isinstance(op.part, ContactPart):
+        elif glyph == "closest":
             _contact(op, rig, cvs, r, size, out)
         else:
             _whole(op, frame, rig, cvs, r, out)
@@ -506,13 +511,13 @@ _ENTRIES = {
 
 def _legend_entries(parts: list[OverlayPart]) -> tuple[str, ...]:
     """The legend's rows: tick and cross, and what the scene's parts draw."""
-    kinds = {op.part.kind for op in parts}
+    glyphs = {op.part.glyph for op in parts}
     rows = ["tick", "cross"]
-    if kinds & {"point", "distance"}:
+    if "ends" in glyphs:
         rows += ["gap", "end"]
-    if kinds & {"derivative", "angle"}:
+    if "directions" in glyphs:
         rows.append("directions")
-    if any(not isinstance(op.part, PairPart) for op in parts):
+    if glyphs & {"tint", "closest"}:  # as before, contact shows the tint row too (it tints nothing)
         rows.append("tint")
     if any(isinstance(op.part, PairPart) and op.part.moving for op in parts):
         rows.append("moving")

@@ -64,6 +64,7 @@ class AnglePart(PairPart[AngleParams]):
 
     kind = "angle"
     unit = "degrees"
+    glyph = "directions"
     order: int = 1
     degrees: float = 0.0
 

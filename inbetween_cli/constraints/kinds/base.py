@@ -14,7 +14,8 @@ A *part* is a primitive constraint (docs/theory.md, "constraints"); its class (i
   ``--repair`` keeps exact while it moves a frame's CVs;
 - its largest residual over continuous time, when it has an exact one
   (:meth:`Part.bound`, with the polynomials of :mod:`..bounds`);
-- its words: its label, and the reasons of its ``linear`` criterion.
+- its words: its label, and the reasons of its ``linear`` criterion;
+- what the review overlay draws for it (:attr:`Part.glyph`).
 
 The checker, detection, snap and the report ask the kind, never its name. A kind
 registers itself with :func:`register`, and the scene constraints it is made from
@@ -82,6 +83,11 @@ class Part(Generic[P]):
         The name in the report (``point``, ``derivative``, ...).
     unit : str (class)
         Unit of the residual and the tolerance.
+    glyph : str (class)
+        What the review overlay draws for it: ``tint`` (its curve tinted, and its
+        value; the default), ``ends`` (both points, and the gap between them),
+        ``directions`` (both derivatives as arrows from ``a``'s point, and the angle
+        between them) or ``closest`` (the closest points of its two curves).
     label : str
         As a user reads it: ``point: nose at end = head at 1.5``.
     tolerance : float
@@ -89,6 +95,7 @@ class Part(Generic[P]):
 
     kind: ClassVar[str]
     unit: ClassVar[str]
+    glyph: ClassVar[str] = "tint"
     label: str
     tolerance: float
 
@@ -186,8 +193,10 @@ class PairPart(Part[P]):
     """A part between a point (or derivative) ``a`` and one ``b`` on curves.
 
     ``a`` is the side ``inbetween snap`` moves; ``order`` the derivative order at both.
+    The overlay draws both ends (:attr:`Part.glyph`) unless the kind says otherwise.
     """
 
+    glyph = "ends"
     a: Where
     b: Where
     order: int = 0

@@ -98,6 +98,7 @@ class ContactPart(Part[NoParams]):
 
     kind = "contact"
     unit = "px"
+    glyph = "closest"
     tangent: ClassVar[bool] = False
     a: str
     b: str

@@ -48,6 +48,7 @@ class DerivativePart(PairPart[DerivativeParams]):
 
     kind = "derivative"
     unit = "relative"
+    glyph = "directions"
     scale: float | None = None
     matrix: tuple[tuple[float, ...], ...] | None = None
 
