@@ -42,6 +42,42 @@ The rules (also stated in :func:`correspond`):
    parts, so all keys are refined to the least common multiple of their counts (refused
    when that is more than :data:`MAX_PERIODIC_GROWTH` times the largest count), then
    aligned over their joints.
+
+4. **Smooth joints stay smooth** (Bézier and polyline; after rules 1 and 2). A joint is
+   *smooth* in a key when both its handles are non-zero and point the same way within
+   :data:`SMOOTH_ANGLE`. Any blend of keys (every interpolation here is linear in the
+   CVs) is smooth at a joint smooth in every key exactly when the handle ratio
+   ``|out| / |in|`` is the same in every key, or the keys' tangents there are parallel.
+   Refinement sets ratios: splitting a segment at local ``s`` gives the new joint the
+   ratio ``(1 - s) / s`` and scales the handles at the segment's two ends by ``s`` and
+   ``1 - s``. So the joints rules 1 and 2 added (a split-off start included) are moved,
+   jointly over every refined key, to minimise
+
+   ``Σ_{pairs of keys} Σ_{smooth joints} |ô - î|² + PLACEMENT_WEIGHT · Σ_{added joints} (Δ / L)²``
+
+   where ``ô``, ``î`` are the unit out and in handles of the inbetween halfway between
+   the two keys (``|ô - î| = 2 sin(θ/2)``, ``θ`` its kink angle; to first order the
+   mismatch of log ratios times the sine of the angle between the two keys' tangents),
+   pairs of two unrefined keys left out, and ``Δ`` an added joint's arc-length
+   displacement from where rules 1 and 2 put it, ``L`` the curve's length. Each added
+   joint stays within :data:`RATIO_WINDOW` of the arc length to the joints beside it in
+   its segment of the key as given; projected Gauss–Newton (a few iterations).
+
+   Guaranteed: every key still draws exactly what it drew (the result is exact
+   subdivision of the key as given, rebuilt from it); the result is deterministic; every
+   added joint stays in its window; and the sum is never larger than at rules 1 and 2's
+   placement (a step is taken only when it lowers the sum). Minimised: the sum. Where
+   positions that give every smooth joint the same ratio in every key exist within the
+   windows, the minimum is zero and Gauss–Newton, started at rules 1 and 2's placement,
+   reaches it (ratios equal within about ``1e-9``; every blend of the keys is then
+   smooth there). Otherwise a bend remains: one split sets the ratios of three joints
+   (the new one and the segment's two ends) and only the pieces' parameters move, so the
+   ratios wanted may be out of reach (``samples/drawn/face.svg``'s head: its key of 6
+   nodes has equal handles where the circle of 8 has them too, beside a segment that
+   must be split). Corners (not smooth in some key) are not constrained; where no smooth
+   joint is at stake (corners only, or straight strokes whose tangents stay parallel),
+   added joints stay where arc length put them: :data:`PLACEMENT_WEIGHT` is tiny, arc
+   length only breaks ties.
 """
 
 from __future__ import annotations
@@ -71,6 +107,17 @@ OPEN_REVERSE_RATIO = 0.5
 NEW_START_GAIN = 0.01
 #: Closed B-splines: the common segment count is at most this times the largest count.
 MAX_PERIODIC_GROWTH = 4
+#: A joint is smooth (G1) when its two handles point within this angle (radians) of each other.
+SMOOTH_ANGLE = float(np.radians(1.0))
+#: Weight of the arc-length displacement of an added joint (relative to the curve's length)
+#: against the mismatch of log handle ratios, both squared (rule 4).
+PLACEMENT_WEIGHT = 1e-12
+#: Gauss–Newton iterations of rule 4 (it converges in a few).
+RATIO_ITERATIONS = 60
+#: Gauss–Legendre points per arc-length integral of rule 4.
+RATIO_QUADRATURE = 16
+#: Rule 4 moves an added joint at most this fraction of the arc length to its neighbours.
+RATIO_WINDOW = 1.0 / 3.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -431,6 +478,315 @@ def _reference(counts: list[int], k: int, most: int) -> int:
     return best
 
 
+# ----------------------------------------------------------------------- handle ratios (rule 4)
+
+
+def _log_ratios(cvs: Array, degree: int, closed: bool) -> Array:
+    """Per joint, ``log(|out handle| / |in handle|)`` where the joint is smooth, else NaN.
+
+    Joint ``J`` is where segment ``J`` starts (closed: ``J = 0..S-1``; open: entry 0 is
+    NaN, the curve's start being no joint). Smooth: both handles longer than ``1e-12``
+    of the key's size and their directions within :data:`SMOOTH_ANGLE`.
+
+    Returns
+    -------
+    ndarray, shape (S,)
+    """
+    n = cvs.shape[0]
+    segs = n // degree if closed else (n - 1) // degree
+    out = np.full(segs, np.nan)
+    size = float(np.ptp(cvs, axis=0).max()) if n else 0.0
+    for j in range(0 if closed else 1, segs):
+        i = degree * j
+        h_in = cvs[i % n] - cvs[(i - 1) % n]
+        h_out = cvs[(i + 1) % n] - cvs[i % n]
+        a, b = float(np.linalg.norm(h_in)), float(np.linalg.norm(h_out))
+        if not (a > 1e-12 * size and b > 1e-12 * size):
+            continue
+        if float(h_in @ h_out) > a * b * np.cos(SMOOTH_ANGLE):
+            out[j] = np.log(b / a)
+    return out
+
+
+def _arc_between(basis: CurveBasis, cvs: Array, u0: float, u1: Array) -> Array:
+    """Signed arc length from ``u0`` to each ``u1`` (same segment), Gauss–Legendre."""
+    x, w = np.polynomial.legendre.leggauss(RATIO_QUADRATURE)
+    seg = min(int(np.floor(u0)), basis.segments - 1)
+    a = u0 - seg
+    b = np.asarray(u1, dtype=np.float64) - seg
+    t = a + (b[:, None] - a) * (x[None, :] + 1.0) / 2.0
+    d = basis.matrix(np.full(t.size, seg), t.ravel(), order=1) @ cvs
+    speed = np.linalg.norm(d, axis=1).reshape(t.shape)
+    return (b - a) / 2.0 * (speed @ w)
+
+
+def _segment_arc(basis: CurveBasis, cvs: Array, seg: int) -> tuple[Array, Array]:
+    """Local parameters ``s`` of one segment and the arc length from its start (chords)."""
+    s = np.linspace(0.0, 1.0, 4 * ARC_SAMPLES + 1)
+    pts = basis.matrix(np.full(s.shape[0], seg), s) @ cvs
+    return s, np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+
+
+def _windows(basis: CurveBasis, cvs: Array, starts: Array, unknown: list[int]) -> tuple[Array, Array]:
+    """Rule 4's bounds on the parameters of the added joints ``unknown``.
+
+    Each stays within :data:`RATIO_WINDOW` of the arc length to the joints beside it in
+    its segment of the key as given (as rules 1 and 2 placed them), so no piece shrinks
+    below a third of its length.
+
+    Returns
+    -------
+    lo, hi : ndarray, shape (m,)
+    """
+    lo = np.empty(len(unknown))
+    hi = np.empty(len(unknown))
+    for c, j in enumerate(unknown):
+        u = float(starts[j])
+        seg = min(int(np.floor(u)), basis.segments - 1)
+        inside = np.sort(np.array([v - seg for v in starts if seg <= v <= seg + 1] + [0.0, 1.0]))
+        s, cum = _segment_arc(basis, cvs, seg)
+        here = float(np.interp(u - seg, s, cum))
+        left = float(np.interp(inside[inside < u - seg].max(), s, cum))
+        right = float(np.interp(inside[inside > u - seg].min(), s, cum))
+        a = np.interp(here - RATIO_WINDOW * (here - left), cum, s)
+        b = np.interp(here + RATIO_WINDOW * (right - here), cum, s)
+        lo[c], hi[c] = seg + min(a, u - seg), seg + max(b, u - seg)
+    return lo, hi
+
+
+@dataclass
+class _Moves:
+    """One refined key in rule 4: its added joints (the unknowns) and how ratios depend on them."""
+
+    key: _Key
+    given: Array
+    basis: CurveBasis
+    starts: Array
+    ends: Array
+    unknown: list[int]
+    after: list[int]
+    offsets: Array
+    x0: Array
+    lo: Array
+    hi: Array
+    total: float
+    pieces: list[int]  # per piece, its segment of the key as given
+
+    @classmethod
+    def of(cls, degree: int, closed: bool, key: _Key, given: Array) -> _Moves | None:
+        segs = len(key.intervals)
+        starts = np.array([a for a, _ in key.intervals])
+        ends = np.array([b for _, b in key.intervals])
+        unknown = [j for j in range(segs) if starts[j] != round(starts[j])]
+        basis = _basis("bezier", degree, given.shape[0], closed, None)
+        total = float(_arc_table(basis, given)[1][-1])
+        if not unknown or not total > 0:
+            return None
+        # piece q runs from joint q to joint q + 1 (closed: mod S; open: the last ends the curve)
+        after = [q + 1 if q + 1 < segs else (0 if closed else -1) for q in range(segs)]
+        offsets = np.array([ends[q] - starts[after[q]] if after[q] >= 0 else 0.0 for q in range(segs)])
+        lo, hi = _windows(basis, given, starts, unknown)
+        pieces = [
+            min(int(np.floor(min(u, v))), basis.segments - 1) for u, v in zip(starts, ends, strict=True)
+        ]
+        return cls(
+            key, given, basis, starts, ends, unknown, after, offsets, starts[unknown], lo, hi, total, pieces
+        )
+
+    def handles(self, x: Array, degree: int) -> tuple[Array, Array, Array, Array]:
+        """In and out handles at every joint when the unknowns are ``x``, and their derivatives.
+
+        The piece of a segment from local ``a`` to ``b`` has the handles ``(b - a) C'(a) / d``
+        at its start and ``(b - a) C'(b) / d`` at its end.
+
+        Returns
+        -------
+        h_in, h_out : ndarray, shape (S, dim)
+            Joint ``J``'s handles: the end of piece ``J - 1``, the start of piece ``J``.
+        d_in, d_out : ndarray, shape (S, dim, m)
+        """
+        a, b = self.bounds(x)
+        seg = np.array(self.pieces, dtype=np.int64)
+        la, lb = a - seg, b - seg
+        w = (lb - la)[:, None]
+        rows = self.basis.matrix
+        d1a, d2a = rows(seg, la, 1) @ self.given, rows(seg, la, 2) @ self.given
+        d1b, d2b = rows(seg, lb, 1) @ self.given, rows(seg, lb, 2) @ self.given
+        start, end = w * d1a / degree, w * d1b / degree
+        # d start / d a, d start / d b, d end / d a, d end / d b
+        sa, sb = (w * d2a - d1a) / degree, d1a / degree
+        ea, eb = -d1b / degree, (d1b + w * d2b) / degree
+        segs, dim, m = a.shape[0], self.given.shape[1], len(self.unknown)
+        col = {j: c for c, j in enumerate(self.unknown)}
+        d_in, d_out = np.zeros((segs, dim, m)), np.zeros((segs, dim, m))
+        for j in range(segs):
+            p = (j - 1) % segs
+            if j in col:
+                d_out[j, :, col[j]] += sa[j]
+            if self.after[j] in col:
+                d_out[j, :, col[self.after[j]]] += sb[j]
+            if p in col:
+                d_in[j, :, col[p]] += ea[p]
+            if self.after[p] in col:
+                d_in[j, :, col[self.after[p]]] += eb[p]
+        return np.roll(end, 1, axis=0), start, d_in, d_out
+
+    def bounds(self, x: Array) -> tuple[Array, Array]:
+        """Starts and ends of the pieces when the unknowns are ``x``."""
+        a, b = self.starts.copy(), self.ends.copy()
+        segs = a.shape[0]
+        for c, j in enumerate(self.unknown):
+            a[j] = x[c]
+            p = (j - 1) % segs
+            if self.after[p] == j:
+                b[p] = x[c] + self.offsets[p]
+        return a, b
+
+    def placement(self, x: Array) -> tuple[Array, Array]:
+        """Arc-length displacement of each unknown (relative to the length), and its derivative."""
+        res = np.empty(len(self.unknown))
+        der = np.empty(len(self.unknown))
+        for c in range(len(self.unknown)):
+            seg = min(int(np.floor(self.x0[c])), self.basis.segments - 1)
+            res[c] = _arc_between(self.basis, self.given, float(self.x0[c]), np.array([x[c]]))[0] / self.total
+            d = self.basis.matrix(np.array([seg]), np.array([x[c] - seg]), order=1) @ self.given
+            der[c] = float(np.linalg.norm(d)) / self.total
+        return res, der
+
+    def apply(self, x: Array, degree: int, closed: bool) -> None:
+        """Rebuild the key from the key as given with the unknowns at ``x`` (exact subdivision)."""
+        if np.array_equal(x, self.x0):
+            return
+        a, b = self.bounds(x)
+        key = self.key
+        key.intervals = [(float(u), float(v)) for u, v in zip(a, b, strict=True)]
+        pieces = []
+        for u, v in key.intervals:
+            seg = min(int(np.floor(min(u, v))), self.basis.segments - 1)
+            pieces.append((seg, u - seg, v - seg))
+        key.matrix = refine.bezier_pieces_matrix(degree, self.given.shape[0], closed, pieces)
+        key.cvs = key.matrix @ self.given
+        if key.start != key.shift:
+            key.start = float(a[0])
+
+
+def _ratio_pass(degree: int, closed: bool, keys: list[_Key], given: list[Array], fixed: list[bool]) -> None:
+    """Rule 4: move the joints refinement added so that neighbouring keys' handle ratios agree.
+
+    The unknowns are the parameters (in each key as given) of the joints rules 1 and 2
+    split in, each within its window (:func:`_windows`). Residuals, for each pair of
+    neighbouring keys and each joint smooth in every key: ``ô - î``, the unit out and in
+    handles of the inbetween halfway between the two keys (``2 sin(θ/2)``, ``θ`` its kink
+    angle there; zero exactly when the two keys' handle ratios agree, or their tangents are
+    parallel, and then every blend of the two is smooth there), and ``sqrt(PLACEMENT_WEIGHT)``
+    times each unknown's arc-length displacement (relative to the curve's length).
+    Projected Gauss–Newton over all refined keys at once; then each key is rebuilt from
+    the key as given by exact subdivision.
+
+    Parameters
+    ----------
+    keys : list of _Key
+        Refined (same segment count), aligned; changed in place.
+    given : list of ndarray, each shape (n_k, dim)
+        The keys as given.
+    fixed : list of bool
+        Keys that were not refined (they had the most segments).
+    """
+    segs = len(keys[0].intervals)
+    ratios = np.stack([_log_ratios(k.cvs, degree, closed) for k in keys])
+    smooth = np.flatnonzero(np.all(np.isfinite(ratios), axis=0))
+    moves = [
+        None if f else _Moves.of(degree, closed, k, g) for k, g, f in zip(keys, given, fixed, strict=True)
+    ]
+    if smooth.size == 0 or all(m is None for m in moves):
+        return
+    sizes = [0 if m is None else len(m.unknown) for m in moves]
+    first = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+    total = int(first[-1])
+    x0 = np.concatenate([m.x0 for m in moves if m is not None])
+    lo = np.concatenate([m.lo for m in moves if m is not None])
+    hi = np.concatenate([m.hi for m in moves if m is not None])
+    place = float(np.sqrt(PLACEMENT_WEIGHT))
+    # every pair of keys (a blend of several is smooth where they all agree), not both fixed
+    pairs = [(a, b) for a in range(len(keys)) for b in range(a + 1, len(keys)) if not (fixed[a] and fixed[b])]
+    n, dim = keys[0].cvs.shape
+    fixed_handles = []
+    at = degree * np.arange(segs)
+    for key in keys:
+        fixed_handles.append(
+            (key.cvs[at % n] - key.cvs[(at - 1) % n], key.cvs[(at + 1) % n] - key.cvs[at % n])
+        )
+
+    def unit(v: Array, dv: Array) -> tuple[Array, Array]:
+        """``v / |v|`` per row and its derivative ``(I - v̂ v̂ᵀ) dv / |v|`` (0 where ``v = 0``)."""
+        size = np.linalg.norm(v, axis=1)
+        safe = np.where(size > 0, size, 1.0)
+        hat = v / safe[:, None]
+        d = (dv - hat[:, :, None] * np.einsum("jd,jdm->jm", hat, dv)[:, None, :]) / safe[:, None, None]
+        return hat, np.where((size > 0)[:, None, None], d, 0.0)
+
+    def residuals(x: Array) -> tuple[Array, Array]:
+        hs = []
+        for k, m in enumerate(moves):
+            h_in, h_out = fixed_handles[k]
+            d_in = np.zeros((segs, dim, total))
+            d_out = np.zeros((segs, dim, total))
+            if m is not None:
+                h_in, h_out, di, do = m.handles(x[first[k] : first[k + 1]], degree)
+                d_in[:, :, first[k] : first[k + 1]] = di
+                d_out[:, :, first[k] : first[k + 1]] = do
+            hs.append((h_in[smooth], h_out[smooth], d_in[smooth], d_out[smooth]))
+        res, jac = [], []
+        for a, b in pairs:
+            # the halfway inbetween's handles (halved: directions only): out and in directions agree
+            o, do = unit(hs[a][1] + hs[b][1], hs[a][3] + hs[b][3])
+            i, di = unit(hs[a][0] + hs[b][0], hs[a][2] + hs[b][2])
+            res.append((o - i).ravel())
+            jac.append((do - di).reshape(-1, total))
+        for k, m in enumerate(moves):
+            if m is not None:
+                r, d = m.placement(x[first[k] : first[k + 1]])
+                rows = np.zeros((sizes[k], total))
+                rows[:, first[k] : first[k + 1]] = np.diag(d)
+                res.append(place * r)
+                jac.append(place * rows)
+        return np.concatenate(res), np.concatenate(jac, axis=0)
+
+    x = x0.copy()
+    f, jac = residuals(x)
+    cost = float(f @ f)
+    for _ in range(RATIO_ITERATIONS):
+        # unknowns held at a bound that the step would cross are left out, then re-solved
+        free = np.ones(total, dtype=bool)
+        while True:
+            step = np.zeros(total)
+            if free.any():
+                step[free] = np.linalg.lstsq(jac[:, free], -f, rcond=None)[0]
+            out = free & (((x <= lo) & (step < 0)) | ((x >= hi) & (step > 0)))
+            if not out.any():
+                break
+            free &= ~out
+        t, accepted = 1.0, False
+        while t > 1e-8:
+            trial = np.clip(x + t * step, lo, hi)
+            f2, jac2 = residuals(trial)
+            c2 = float(f2 @ f2)
+            if c2 < cost:
+                accepted = True
+                break
+            t *= 0.5
+        if not accepted:
+            break
+        moved = float(np.abs(trial - x).max())
+        gain = cost - c2
+        x, f, jac, cost = trial, f2, jac2, c2
+        if moved < 1e-15 or gain <= 1e-16 * cost:
+            break
+    for k, m in enumerate(moves):
+        if m is not None:
+            m.apply(x[first[k] : first[k + 1]], degree, closed)
+
+
 # ----------------------------------------------------------------------- entry point
 
 
@@ -477,6 +833,7 @@ def correspond(
     knots: str | Sequence[float] | Sequence[Sequence[float]] | None = None,
     align: bool = True,
     reverse_ratio: float = OPEN_REVERSE_RATIO,
+    match_ratios: bool = True,
 ) -> Correspondence:
     """Refine and align the keys of one curve so that they all have the same CVs count.
 
@@ -500,6 +857,11 @@ def correspond(
     3. B-splines: open ones are clamped, mapped to the domain ``[0, 1]`` and given the
        union of all keys' knots (one explicit knot vector); closed (periodic uniform)
        ones are split evenly to the least common multiple of the counts.
+    4. Bézier and polyline: the joints rules 1 and 2 added move (each less than a third
+       of the way to its neighbours in arc length) so that, at joints smooth in every
+       key, the keys' handle ratios agree and inbetweens stay smooth: least squares of
+       the kink of the inbetween halfway between every two keys, arc length breaking
+       ties. Exact where such positions exist; otherwise least bend.
 
     Parameters
     ----------
@@ -517,6 +879,9 @@ def correspond(
     reverse_ratio : float
         Open curves: reverse a key when its reversed cost is below this fraction of its
         drawn cost (0 never reverses).
+    match_ratios : bool
+        Apply rule 4 (default). Without it the added joints stay where rules 1 and 2 put
+        them.
 
     Returns
     -------
@@ -542,7 +907,7 @@ def correspond(
         return _correspond_periodic(arrays, degree, align)
     if kind == "bspline":
         return _correspond_open_bspline(arrays, degree, knots, align, reverse_ratio)
-    return _correspond_bezier(arrays, degree, closed, align, reverse_ratio)
+    return _correspond_bezier(arrays, degree, closed, align, reverse_ratio, match_ratios)
 
 
 def _start(arrays: list[Array], segs: list[int]) -> list[_Key]:
@@ -578,7 +943,7 @@ def _finish(
 
 
 def _correspond_bezier(
-    arrays: list[Array], degree: int, closed: bool, align: bool, reverse_ratio: float
+    arrays: list[Array], degree: int, closed: bool, align: bool, reverse_ratio: float, match_ratios: bool
 ) -> Correspondence:
     from .bezier import segment_count
 
@@ -606,6 +971,8 @@ def _correspond_bezier(
         if counts[i] < most:
             ref = _reference(counts, i, most)
             _split_key(degree, closed, key, _plan_splits("bezier", degree, closed, key, fracs[ref]))
+    if match_ratios and most > min(before):
+        _ratio_pass(degree, closed, keys, arrays, [c == most for c in before])
     return _finish(keys, arrays, before, None, closed)
 
 

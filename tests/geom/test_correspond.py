@@ -1,5 +1,7 @@
 """Correspondence of a curve's keys (geom/correspond.py): exact, aligned, deterministic."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -7,7 +9,9 @@ from hypothesis import strategies as st
 
 from inbetween_cli.geom import bspline
 from inbetween_cli.geom.basis import CurveBasis
-from inbetween_cli.geom.correspond import correspond
+from inbetween_cli.geom.correspond import _log_ratios, correspond
+
+SAMPLE_FACE = Path(__file__).resolve().parent.parent.parent / "samples" / "drawn" / "face.svg"
 
 # "the drawing at every key is unchanged": distance <= 1e-9 x the drawing's size
 REL = 1e-9
@@ -78,6 +82,37 @@ def circle(n, start, ccw, radius=100.0, centre=(0.0, 0.0)):
         tp, tq = sgn * np.array([-np.sin(a), np.cos(a)]), sgn * np.array([-np.sin(b), np.cos(b)])
         cvs += [p, p + h * tp, q - h * tq]
     return np.array(cvs) * radius + np.array(centre)
+
+
+def arcs(degrees, radius=100.0):
+    """A closed cubic Bézier circle of arcs of the given angles, from angle 0 counter-clockwise."""
+    cvs, a = [], 0.0
+    for th in np.radians(degrees):
+        b, h = a + th, 4.0 / 3.0 * np.tan(th / 4)
+        p, q = np.array([np.cos(a), np.sin(a)]), np.array([np.cos(b), np.sin(b)])
+        tp, tq = np.array([-np.sin(a), np.cos(a)]), np.array([-np.sin(b), np.cos(b)])
+        cvs += [p, p + h * tp, q - h * tq]
+        a = b
+    return np.array(cvs) * radius
+
+
+def kinks(cvs, degree=3):
+    """Angle in degrees between the in and out handles at every joint of a closed curve."""
+    n = cvs.shape[0]
+    j = np.arange(0, n, degree)
+    h_in, h_out = cvs[j] - cvs[j - 1], cvs[(j + 1) % n] - cvs[j]
+    cross = np.abs(h_in[:, 0] * h_out[:, 1] - h_in[:, 1] * h_out[:, 0])
+    return np.degrees(np.arctan2(cross, np.sum(h_in * h_out, axis=1)))
+
+
+def max_halfway_kink(keys, smooth=None):
+    """Largest kink of the inbetweens of neighbouring keys (linear, t = 0.05 .. 0.95)."""
+    worst = 0.0
+    for a, b in zip(keys[:-1], keys[1:], strict=True):
+        for t in np.linspace(0.05, 0.95, 19):
+            k = kinks((1 - t) * a + t * b)
+            worst = max(worst, float((k if smooth is None else k[smooth]).max()))
+    return worst
 
 
 def line(xs, y=0.0):
@@ -165,7 +200,8 @@ def test_circle_clockwise_from_top_vs_counter_clockwise_from_left():
 def test_rotated_start_with_fewer_segments_is_split_off_where_it_fits():
     a = circle(4, np.pi / 2, ccw=True)
     b = circle(3, 0.3, ccw=True)  # 3 arcs, joints far from the top
-    res = correspond([a, b], basis="bezier", degree=3, closed=True)
+    # rule 1 alone: the start is split off at the top
+    res = correspond([a, b], basis="bezier", degree=3, closed=True, match_ratios=False)
     change = res.changes[1]
     assert not change.reversed
     assert change.segments_after == 4
@@ -174,6 +210,14 @@ def test_rotated_start_with_fewer_segments_is_split_off_where_it_fits():
     np.testing.assert_allclose(start[0], [0.0, 100.0], atol=0.5)  # the top, within a sample
     assert change.start not in (0.0, 1.0, 2.0)
     assert_same_drawing(res, [a, b], "bezier", 3, True)
+    # rule 4 then moves it (and the other added joint) less than a third of the way to
+    # the joints beside it (b's at angles 17.2 and 137.2 degrees), for smoother inbetweens
+    moved = correspond([a, b], basis="bezier", degree=3, closed=True)
+    assert_same_drawing(moved, [a, b], "bezier", 3, True)
+    top = basis.at(np.array([0.0])) @ moved.keys[1]
+    angle = np.degrees(np.arctan2(top[0, 1], top[0, 0]))
+    assert 90.0 - (90.0 - 17.19) / 3 - 0.5 < angle < 90.0 + 0.5
+    assert max_halfway_kink(moved.keys) < 0.6 * max_halfway_kink(res.keys)
 
 
 def test_closed_alignment_chains_through_the_keys():
@@ -256,6 +300,75 @@ def test_nearest_key_with_most_segments_is_the_reference():
     b = CurveBasis("bezier", 3, 13, False)
     np.testing.assert_allclose((b.at(np.arange(5.0)) @ res.keys[1])[:, 0], [0, 1, 2, 3, 4], atol=1e-2)
     np.testing.assert_allclose((b.at(np.arange(5.0)) @ res.keys[2])[:, 0], [0, 0.5, 1, 1.5, 4], atol=1e-2)
+
+
+# ------------------------------------------------------------------ smooth joints stay smooth
+
+
+def test_smooth_joints_stay_smooth_where_the_ratios_can_match():
+    # a circle of arcs 45, 135, 45, 135 degrees and an ellipse drawn as two halves: every
+    # joint is smooth in both, and splitting each half at s = tan(45°/4) / (tan(45°/4) +
+    # tan(135°/4)) gives the halves exactly the circle's handle ratios (an affine map keeps
+    # them); arc length (rule 2 alone) splits elsewhere, and the inbetweens bend
+    a = arcs([45, 135, 45, 135])
+    b = arcs([180, 180]) @ np.diag([1.0, 0.4]) + [300.0, 20.0]
+    old = correspond([a, b], basis="bezier", degree=3, closed=True, match_ratios=False)
+    assert max_halfway_kink(old.keys) > 2.7  # measured: 2.73 degrees
+    res = correspond([a, b], basis="bezier", degree=3, closed=True)
+    assert_same_drawing(res, [a, b], "bezier", 3, True)
+    assert max_halfway_kink(res.keys) < 1e-9
+    lo, hi = np.tan(np.radians(45) / 4), np.tan(np.radians(135) / 4)
+    np.testing.assert_allclose(res.changes[1].added, [lo / (lo + hi), 1 + lo / (lo + hi)], atol=1e-9)
+    np.testing.assert_allclose(_log_ratios(res.keys[1], 3, True), _log_ratios(a, 3, True), atol=1e-9)
+    # the same with the keys the other way round, and with a third key
+    rev = correspond([b, a], basis="bezier", degree=3, closed=True)
+    assert max_halfway_kink(rev.keys) < 1e-9
+    three = correspond([a, b, b + [0.0, 50.0]], basis="bezier", degree=3, closed=True)
+    assert max_halfway_kink(three.keys) < 1e-9
+
+
+def test_face_head_bends_much_less_between_its_keys():
+    # samples/drawn/face.svg's head: 8 arcs of a circle, then 6 and 6 nodes (one of them
+    # a corner), so exact smoothness is out of reach: the refined keys' own ratios differ
+    from inbetween_cli.drawing.read import read_drawings
+
+    drawn = read_drawings([SAMPLE_FACE])
+    keys = [k.curves["head"].cvs for k in drawn.keys]
+    old = correspond(keys, basis="bezier", degree=3, closed=True, match_ratios=False)
+    new = correspond(keys, basis="bezier", degree=3, closed=True)
+    assert_same_drawing(new, keys, "bezier", 3, True)
+    smooth = np.all([np.isfinite(_log_ratios(k, 3, True)) for k in new.keys], axis=0)
+    assert smooth.sum() == 6  # the key at t=12 has two corners
+    before, after = max_halfway_kink(old.keys, smooth), max_halfway_kink(new.keys, smooth)
+    assert before > 15.0  # measured: 16.0 degrees
+    assert after < 5.0  # measured: 4.9 degrees
+
+
+def test_straight_joints_keep_their_arc_length_places():
+    # collinear keys cannot bend at a joint whatever its ratios: rule 4 leaves them
+    four, two = line([0.0, 1.0, 2.0, 3.0, 4.0]), line([0.0, 3.0, 4.0], y=5.0)
+    with_rule = correspond([four, two], basis="bezier", degree=3, closed=False)
+    without = correspond([four, two], basis="bezier", degree=3, closed=False, match_ratios=False)
+    np.testing.assert_array_equal(with_rule.keys[1], without.keys[1])
+
+
+def test_corners_are_not_constrained():
+    # a square drawn as 4 straight cubics against a circle of 2 halves: every joint of the
+    # square is a corner, so the circle's splits stay where arc length puts them
+    sq = np.array([[1, 0], [1, 1], [0, 1], [-1, 1], [-1, 0], [-1, -1], [0, -1], [1, -1]], dtype=float)
+    square = (
+        np.concatenate(
+            [
+                [p, p + (q - p) / 3, p + 2 * (q - p) / 3]
+                for p, q in zip(sq[::2], np.roll(sq[::2], -1, axis=0), strict=True)
+            ]
+        )
+        * 100
+    )
+    two = arcs([180, 180])
+    a = correspond([square, two], basis="bezier", degree=3, closed=True)
+    b = correspond([square, two], basis="bezier", degree=3, closed=True, match_ratios=False)
+    np.testing.assert_array_equal(a.keys[1], b.keys[1])
 
 
 # ------------------------------------------------------------------ open: reversal
