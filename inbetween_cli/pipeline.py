@@ -209,22 +209,42 @@ SAMPLES = 3
 
 @dataclass(frozen=True)
 class Checked:
-    """Constraint results of a job and the report built from them."""
+    """Constraint results of a job, the report built from them, and the rig to draw.
+
+    ``rig`` is the compiled scene with ``--repair``'s corrections, when it made any
+    (else the rig checked).
+    """
 
     results: list[ConstraintResult]
     report: Report
+    rig: Rig | None = None
 
 
 def check(
-    scene: Scene, scene_name: str, job: RenderPlan, samples: int = SAMPLES, rig: Rig | None = None
+    scene: Scene,
+    scene_name: str,
+    job: RenderPlan,
+    samples: int = SAMPLES,
+    rig: Rig | None = None,
+    repair: bool = False,
 ) -> Checked:
-    """Run the checker and detection over the job's frames (and samples between)."""
+    """Run the checker and detection over the job's frames (and samples between).
+
+    With ``repair``, the violated parts are repaired over the scene's whole frame range
+    (:mod:`~inbetween_cli.constraints.repair`) and checked again; :attr:`Checked.rig`
+    is then the rig the frames must be drawn from.
+    """
     rig = rig or compile_scene(scene)
     results: list[ConstraintResult] = []
     if job.frames.shape[0] and scene.constraints:
-        every = drawing_times(scene.timing, frame_numbers(scene.timing))
+        numbers = frame_numbers(scene.timing)
+        every = drawing_times(scene.timing, numbers)
         checker = Checker(rig, job.frames, job.times, samples, scene_times=every)
-        results = checker.check_many(expand(scene))
+        if repair:
+            results, repaired = checker.check_repaired(expand(scene), numbers, every)
+            rig = repaired.rig
+        else:
+            results = checker.check_many(expand(scene))
     first = int(job.frames[0]) if job.frames.shape[0] else scene.timing.frames[0]
     last = int(job.frames[-1]) if job.frames.shape[0] else scene.timing.frames[1]
     shard = f"{job.shard[0]}/{job.shard[1]}" if job.shard else None
@@ -238,7 +258,7 @@ def check(
         scene_sha256=scene_hash(scene),
         canvas=(scene.canvas.width, scene.canvas.height),
     )
-    return Checked(results, report)
+    return Checked(results, report, rig)
 
 
 def overlay_name(number: int, fmt: str) -> str:

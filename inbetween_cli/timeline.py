@@ -23,6 +23,43 @@ from .scene.rules import curve_basis, interpolation_of
 Array = NDArray[np.float64]
 
 
+@dataclass(frozen=True, eq=False)
+class Correction:
+    """A curve's CV corrections at some drawing times, piecewise linear in time between them.
+
+    ``δ(t)`` is ``deltas[i]`` at ``times[i]``, linear between neighbouring times and zero
+    outside ``[times[0], times[-1]]``: what ``--repair`` adds to the interpolated CVs
+    (:mod:`~inbetween_cli.constraints.repair`). Linear in time, so a correction that
+    keeps a linear map of the CVs at every tabulated time keeps it in between too.
+
+    Attributes
+    ----------
+    times : ndarray, shape (T,)
+        Increasing drawing times.
+    deltas : ndarray, shape (T, n, dim)
+        Correction of every CV at each of them (zero at keys and unrepaired drawings).
+    """
+
+    times: Array
+    deltas: Array
+
+    def at(self, t: Array) -> Array:
+        """``δ(t)``; shape (m, n, dim). Exactly ``deltas[i]`` at ``times[i]``."""
+        t = np.asarray(t, dtype=np.float64)
+        times, deltas = self.times, self.deltas
+        out = np.zeros((t.shape[0], *deltas.shape[1:]))
+        if times.shape[0] == 0:
+            return out
+        inside = (t >= times[0]) & (t <= times[-1])
+        ti = t[inside]
+        i = np.clip(np.searchsorted(times, ti, side="right") - 1, 0, times.shape[0] - 1)
+        j = np.minimum(i + 1, times.shape[0] - 1)
+        span = times[j] - times[i]
+        w = np.where(span > 0, (ti - times[i]) / np.where(span > 0, span, 1.0), 0.0)[:, None, None]
+        out[inside] = np.where(w == 0.0, deltas[i], (1.0 - w) * deltas[i] + w * deltas[j])
+        return out
+
+
 @dataclass(frozen=True)
 class CurveRig:
     """One compiled curve.
@@ -36,6 +73,8 @@ class CurveRig:
         CVs at each key.
     source : Curve
         The scene model it came from (style, closure).
+    correction : Correction, optional
+        Added to the interpolated CVs (``--repair``); ``None``: the CVs are ``W(t) @ keys``.
     """
 
     name: str
@@ -43,6 +82,7 @@ class CurveRig:
     track: Track
     keys: Array
     source: Curve
+    correction: Correction | None = None
 
     @property
     def dim(self) -> int:
@@ -52,10 +92,11 @@ class CurveRig:
     def cvs(self, t: Array) -> Array:
         """CVs at times ``t``; shape (m, n, dim)."""
         k, n, dim = self.keys.shape
-        values = trajectory.interpolate(
-            self.track, self.keys.reshape(k, n * dim), np.asarray(t, dtype=np.float64)
-        )
-        return values.reshape(-1, n, dim)
+        t = np.asarray(t, dtype=np.float64)
+        values = trajectory.interpolate(self.track, self.keys.reshape(k, n * dim), t).reshape(-1, n, dim)
+        if self.correction is not None:
+            values = values + self.correction.at(t)
+        return values
 
 
 def track_of(curve: Curve, scene: Scene) -> Track:
@@ -150,7 +191,14 @@ class Rig:
                 rig = self.curves[name]
                 _, n, dim = rig.keys.shape
                 out[name] = values[:, group.offsets[i] : group.offsets[i + 1]].reshape(-1, n, dim)
+                if rig.correction is not None:
+                    out[name] = out[name] + rig.correction.at(t)
         return {name: out[name] for name in self.curves}
+
+    @property
+    def corrected(self) -> bool:
+        """Whether a curve carries a :class:`Correction` (``--repair``)."""
+        return any(c.correction is not None for c in self.curves.values())
 
 
 def compile_scene(scene: Scene) -> Rig:

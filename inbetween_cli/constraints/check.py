@@ -23,6 +23,7 @@ from .detect import DETECT_BLOCK, detect
 from .evaluate import Evaluator, sample_times
 from .kinds import Part
 from .parts import ConstraintSpec
+from .repair import PartRepair, repair
 from .verdict import CRITERIA, VERDICTS, combine, decide, worst
 from .words import track_differences
 
@@ -55,7 +56,8 @@ class PartResult:
     besides the number (an area's ``A₀``). ``bound`` is the largest residual over the
     scene's whole time range (:mod:`.bounds`): exact where the part's residuals are
     polynomials in time, else the sampled maximum (``exact`` false); ``span`` is that
-    range ``(t₀, t₁)``.
+    range ``(t₀, t₁)``. ``repair`` is what ``--repair`` did for the part (:mod:`.repair`),
+    or ``None``.
     """
 
     label: str
@@ -77,6 +79,7 @@ class PartResult:
     note: str = ""
     bound: Bound | None = None
     span: tuple[float, float] = (0.0, 0.0)
+    repair: PartRepair | None = None
 
 
 @dataclass(frozen=True)
@@ -138,7 +141,10 @@ class Checker(Evaluator):
                 if worst_t not in drawn:
                     between = worst_t
             bound: Bound | None
-            if all(c.ok for c in crits.values()):
+            corrected = any(self.rig.curves[c].correction is not None for c in part.curves)
+            if corrected and not all(c.ok for c in crits.values()):
+                bound = None  # repaired CVs are no polynomials in time: the sampled maximum
+            elif all(c.ok for c in crits.values()):
                 # The theorem makes the residual identically 0 on the whole range: what is
                 # measured is round-off, and the bound is exact without its polynomials
                 # (which would cost ~0.05 s a part: 100 attachments would take 6x the check).
@@ -183,6 +189,59 @@ class Checker(Evaluator):
                 ConstraintResult(spec.index, spec.name, spec.kind, combine(m.verdict for m in mine), mine)
             )
         return out
+
+    def check_repaired(
+        self, specs: list[ConstraintSpec], frames: NDArray[np.int64], frame_times: Array
+    ) -> tuple[list[ConstraintResult], Checker]:
+        """Check, repair the violated parts (:mod:`.repair`) over ``frames``, and check again.
+
+        ``frames`` and ``frame_times`` are the scene's whole frame range (repair solves
+        every drawing in time order, so any part of it renders the same bytes). A
+        violated part within tolerance on every output frame after repair is
+        ``repaired``, its figures those of the frames (the drawings repair moved);
+        one that is not stays ``violated``. Returns the results and the checker of
+        the repaired rig (``self`` when nothing needed repair).
+        """
+        results = self.check_many(specs)
+        parts = [p for spec in specs for p in spec.parts]
+        verdicts = [p.verdict for r in results for p in r.parts]
+        params = [p.params(self) for p in parts]
+        done = repair(self, parts, params, verdicts, frames, frame_times)
+        if not done.parts:
+            return results, self
+        again = Checker(
+            done.rig, self.frames, self.frame_times, self.samples, self.scale_floor, self.scene_times
+        )
+        results = again.check_many(specs)
+        out, k = [], 0
+        for r in results:
+            mine = []
+            for p in r.parts:
+                fixed = done.parts.get(k)
+                k += 1
+                if fixed is None:
+                    mine.append(p)
+                    continue
+                if p.verdict == "violated" and (fixed.failed or not self.n_frames):
+                    mine.append(replace(p, repair=fixed))
+                    continue
+                i = int(np.argmax(p.frame_residuals)) if self.n_frames else 0
+                top = float(p.frame_residuals[i]) if self.n_frames else 0.0
+                t = float(self.frame_times[i]) if self.n_frames else p.worst_t
+                verdict = "repaired" if top <= p.tolerance and p.verdict != "broken-at-keys" else p.verdict
+                mine.append(
+                    replace(
+                        p,
+                        verdict=verdict,
+                        max_residual=top,
+                        worst_t=t,
+                        between_t=None,
+                        bound=Bound(top, t, False),
+                        repair=fixed,
+                    )
+                )
+            out.append(replace(r, verdict=combine(m.verdict for m in mine), parts=tuple(mine)))
+        return out, again
 
     def snap_fixes(self, parts: list[Part[Any]], judged: list[Judged]) -> list[dict[str, Criterion]]:
         """Each part's criteria, with a failing ``keys`` criterion's fix saying what snap moves.

@@ -8,6 +8,7 @@ measured times a block at a time (:mod:`.detect`).
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Iterable
 
 import numpy as np
@@ -86,6 +87,8 @@ class Evaluator:
         scene_times: Array | None = None,
     ) -> None:
         self.rig = rig
+        self.samples = samples
+        self.scene_times = scene_times
         self.frames = np.asarray(frames, dtype=np.int64)
         self.frame_times = np.asarray(frame_times, dtype=np.float64)
         whole = self.frame_times if scene_times is None else np.asarray(scene_times, dtype=np.float64)
@@ -121,6 +124,20 @@ class Evaluator:
         """Compute the CVs at ``detect[start:stop]`` for every curve; the slice to pass as ``idx``."""
         self._block = (start, stop, self.rig.cvs(self.times[start:stop]))
         return slice(start, stop)
+
+    def probe(self, t: float, cvs: dict[str, Array]) -> tuple[Evaluator, slice]:
+        """This scene evaluated on given CVs: ``m`` copies of time ``t`` whose CVs are ``cvs``.
+
+        ``cvs`` maps curve names to arrays of shape (m, n, dim) (the curves a part
+        involves, at least); a part's residual on the returned evaluator and slice is
+        its residual on each of those ``m`` sets of CVs. What ``--repair`` measures its
+        trial corrections with (:mod:`.repair`).
+        """
+        probe = copy.copy(self)
+        m = next(iter(cvs.values())).shape[0]
+        probe.times = np.full(m, float(t))
+        probe._block = (0, m, cvs)
+        return probe, slice(0, m)
 
     def drop_block(self) -> None:
         """Forget the current block's CVs."""

@@ -2,8 +2,10 @@
 
 A part is ``guaranteed`` when the four association criteria hold (the inbetweening
 theorem, docs/theory.md) and nothing measured exceeds its tolerance; ``observed`` when
-a criterion fails but every measured residual is within tolerance; ``violated`` when
-one is not; ``broken-at-keys`` when it already fails at a key, whatever else holds.
+a criterion fails but every measured residual is within tolerance; ``repaired`` when
+it was violated and ``--repair`` brought it within tolerance on every output frame
+(:mod:`.repair`); ``violated`` when a residual exceeds its tolerance;
+``broken-at-keys`` when it already fails at a key, whatever else holds.
 The checker (:mod:`.check`) and ``inbetween report merge`` (:mod:`..report`) both
 decide with :func:`decide` and rank with :data:`VERDICTS`.
 """
@@ -13,7 +15,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 from typing import Literal, Protocol, TypeVar, get_args
 
-Verdict = Literal["guaranteed", "observed", "violated", "broken-at-keys"]
+Verdict = Literal["guaranteed", "observed", "repaired", "violated", "broken-at-keys"]
 #: Verdicts from best to worst: the order every comparison of verdicts uses.
 VERDICTS: tuple[Verdict, ...] = get_args(Verdict)
 #: The association criteria, in the order they are reported.
@@ -79,7 +81,7 @@ def decide(criteria: Mapping[str, Passes], max_residual: float, tolerance: float
 
 
 def combine(verdicts: Iterable[str]) -> Verdict:
-    """The worst verdict (broken-at-keys > violated > observed > guaranteed); ``guaranteed`` when none."""
+    """The worst verdict (broken-at-keys > violated > repaired > observed > guaranteed); ``guaranteed`` when none."""
     found = [v for v in verdicts]
     worst = max(found, key=VERDICTS.index) if found else "guaranteed"
     return VERDICTS[VERDICTS.index(worst)]

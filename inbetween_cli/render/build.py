@@ -245,6 +245,10 @@ class FrameBuilder:
                 values = np.einsum("mk,kc->mc", trajectory.weights(track, times), mapped)
                 for i, name in enumerate(names):
                     out[name] = values[:, offsets[i] : offsets[i + 1]].reshape(times.shape[0], -1, 2)
+                    correction = self.rig.curves[name].correction
+                    if correction is not None:  # --repair: the path map is linear, so map δ(t) too
+                        delta = correction.at(times)[:, :, :2]
+                        out[name] = out[name] + np.einsum("rn,mnd->mrd", self.plans[name].matrix, delta)
             else:  # nonlinear: interpolate CVs first, then map
                 for name in names:
                     cvs = self.rig.curves[name].cvs(times)[:, :, :2]

@@ -33,7 +33,7 @@ def test_decide_table(bad: tuple[str, ...], residual: float) -> None:
 
 
 def test_order_and_combine() -> None:
-    assert VERDICTS == ("guaranteed", "observed", "violated", "broken-at-keys")
+    assert VERDICTS == ("guaranteed", "observed", "repaired", "violated", "broken-at-keys")
     assert check.VERDICTS is VERDICTS and check.CRITERIA is CRITERIA
     assert combine([]) == "guaranteed"
     for a, b in itertools.product(VERDICTS, repeat=2):

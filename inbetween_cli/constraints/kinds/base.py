@@ -136,6 +136,15 @@ class Part(Generic[P]):
         """Residual at ``ev.times[idx]``; shape (m,), in :attr:`unit`, 0 when it holds exactly."""
         raise NotImplementedError
 
+    def repair_residual(self, ev: Evaluator, idx: slice | Array, params: P) -> Array | None:
+        """The residual as a vector whose norm is :meth:`residual`; shape (m, k), or ``None``.
+
+        ``--repair`` drives the vector toward the ball of its goal: a gap between two
+        points is a smooth vector, where its length has a kink at 0 and turns with the
+        gap's direction. ``None``: the scalar residual is all there is.
+        """
+        return None
+
     # --- criteria and their words -------------------------------------------------------
 
     def linear(self, ev: Evaluator, params: P) -> Criterion:
