@@ -1,5 +1,6 @@
 """Part kinds live in one module each: a made-up kind, written and registered here alone,
-goes through the checker, detection, the report and snap, and can give its own exact bound.
+goes through the checker, detection, the report, snap and the overlay, and can give its own
+exact bound.
 
 The made-up kind is ``level``: ``a`` is at the height of ``b`` plus ``rise``,
 ``a_y = b_y + rise``, an affine map of the CVs (linear when ``rise = 0``).
@@ -25,6 +26,7 @@ from inbetween_cli.constraints.evaluate import Evaluator
 from inbetween_cli.constraints.kinds import PART_KINDS, SCENE_KINDS, NoParams, PairPart, expands, register
 from inbetween_cli.constraints.kinds.base import Array
 from inbetween_cli.constraints.parts import Builder, ConstraintSpec, expand
+from inbetween_cli.render.build import FrameBuilder
 from inbetween_cli.report import to_json, to_markdown
 from inbetween_cli.scene.model import Constraint, CurveRef, Scene
 from inbetween_cli.timeline import Rig, compile_scene
@@ -175,7 +177,9 @@ def test_made_up_affine_kind_asks_the_weights(level: None, monkeypatch: pytest.M
     with_levels(monkeypatch, pipeline, level_constraint("nose start", "head 1.5", rise=7.0))
     r = pipeline.check(s, "test", pipeline.plan(s)).results[-1]
     assert r.verdict == "guaranteed"
-    assert "an affine map; every frame's weights sum to one" in r.parts[0].criteria["linear"].reason
+    linear = r.parts[0].criteria["linear"]
+    assert "kept by interpolation, since every frame's weights sum to one" in linear.reason
+    assert "Σ_λ α_λ(t) = 1 on every frame" in (linear.detail or "")
 
 
 def test_snap_asks_the_made_up_kind(level: None, monkeypatch: pytest.MonkeyPatch) -> None:
@@ -227,6 +231,38 @@ def test_made_up_kind_gives_its_own_exact_bound(peak_level: None, monkeypatch: p
         True,
     )
     assert report["constraints"][1]["parts"][0]["bound"]["exact"] is False
+
+
+@dataclass(frozen=True, kw_only=True)
+class TurnPart(LevelPart):
+    """A level drawn as both directions (the kind picks its overlay glyph)."""
+
+    kind = "turn"
+    glyph = "directions"
+
+
+def test_the_overlay_draws_what_the_kind_says(level: None, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A made-up pair kind draws both ends (PairPart's glyph); one that says ``directions``, arrows."""
+    register(TurnPart)
+    expands("turn")(lambda builder, c: [TurnPart(**vars(_level(builder, c)[0]))])  # a level, turned
+    try:
+        s = validated(mickey([ATTACH]))
+        with_levels(monkeypatch, pipeline, level_constraint("nose end", "head 0"))
+        job, rig = pipeline.plan(s, 12, 12), compile_scene(s)
+        (frame,) = FrameBuilder(s, rig).frames(job.frames, job.times)
+        review = pipeline.overlay_plan(s, pipeline.check(s, "test", job, rig=rig), job, rig)
+        ends = review.annotate(frame, 0, float(job.times[0]), rig)
+        assert [g.shape for g in ends.glyphs if g.title == "b: head at 0"] == ["circle"]
+        assert not [g for g in ends.glyphs if g.shape == "arrow" and "nose at end" in g.title]
+
+        with_levels(monkeypatch, pipeline, level_constraint("nose end", "head 0", kind="turn"))
+        review = pipeline.overlay_plan(s, pipeline.check(s, "test", job, rig=rig), job, rig)
+        turned = review.annotate(frame, 0, float(job.times[0]), rig)
+        arrows = [g.title for g in turned.glyphs if g.shape == "arrow" and g.title]
+        assert "a′ direction: nose at end" in arrows and "b′ direction: head at 0" in arrows
+        assert not [g for g in turned.glyphs if g.title == "b: head at 0"]
+    finally:
+        del PART_KINDS["turn"], SCENE_KINDS["turn"]
 
 
 def test_a_kind_name_is_taken_once(level: None) -> None:
