@@ -538,6 +538,12 @@ def _prepare_render(path: str, folder: str, settings: dict[str, Any]) -> dict[st
     loaded = read_scene(path, limits=settings["limits"])
     where = f"{path}: " if settings["many"] else ""
     span = _frame_span(loaded.scene, settings["first"], settings["last"], frames, "rendering", where)
+    if loaded.scene.surfaces:  # 2D frames draw curves; surfaces are meshes (inbetween surfaces)
+        click.echo(
+            f"note: {where}the frames draw the curves only: {_count(len(loaded.scene.surfaces), 'surface')} "
+            "not drawn (write their meshes per frame with `inbetween surfaces`)",
+            err=True,
+        )
     if span is None:
         lo, hi = loaded.scene.timing.frames
         raise click.BadParameter(

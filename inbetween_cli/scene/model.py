@@ -572,12 +572,11 @@ class PatchKey(Model):
 
 
 class PatchStyle(Model):
-    """How a surface's mesh and its x-y wireframe look."""
+    """How a surface's mesh looks."""
 
-    color: str | None = Field("#8899aa", description="Colour of the mesh (glTF material) and wireframe.")
-    iso: tuple[
-        Annotated[int, Field(strict=True, ge=0, le=1000)], Annotated[int, Field(strict=True, ge=0, le=1000)]
-    ] = Field((4, 4), description="Iso-lines per segment drawn in u and in v (the x-y wireframe).")
+    color: str | None = Field(
+        "#8899aa", description="Base colour of the mesh's material in glTF (.glb), or none for the viewer's default."
+    )
 
     _colors = field_validator("color", mode="before")(_color)
 

@@ -134,6 +134,8 @@ class PatchMesh:
     faces : ndarray of int, shape (F, 3)
     fallback : int
         Normals taken from the faces (degenerate tangents).
+    color : tuple of 4 int, or None
+        RGBA bytes of the surface's style colour (the glTF material).
     """
 
     name: str
@@ -145,6 +147,7 @@ class PatchMesh:
     normals: Array
     faces: IntArray
     fallback: int
+    color: tuple[int, int, int, int] | None = None
 
     @property
     def vertices(self) -> Array:
@@ -157,8 +160,10 @@ class PatchMesh:
         return self.normals.reshape(-1, 3)
 
 
-def mesh(name: str, basis: PatchBasis, cvs: Array, nu: int, nv: int) -> PatchMesh:
-    """Sample one surface's CV grid ``(R, C, 3)`` on an ``N_v × N_u`` grid."""
+def mesh(
+    name: str, basis: PatchBasis, cvs: Array, nu: int, nv: int, color: tuple[int, int, int, int] | None = None
+) -> PatchMesh:
+    """Sample one surface's CV grid ``(R, C, 3)`` on an ``N_v × N_u`` grid (``color``: RGBA bytes)."""
     u = parameters(basis.u.segments, nu, basis.u.closed)
     v = parameters(basis.v.segments, nv, basis.v.closed)
     bu, bv = basis.u.at(u), basis.v.at(v)
@@ -170,5 +175,14 @@ def mesh(name: str, basis: PatchBasis, cvs: Array, nu: int, nv: int) -> PatchMes
     faces = patch_faces(nu, nv, basis.u.closed, basis.v.closed)
     normals, fallback = unit_normals(du.reshape(-1, 3), dv.reshape(-1, 3), points.reshape(-1, 3), faces)
     return PatchMesh(
-        name, u, v, np.ascontiguousarray(points), du, dv, normals.reshape(points.shape), faces, fallback
+        name,
+        u,
+        v,
+        np.ascontiguousarray(points),
+        du,
+        dv,
+        normals.reshape(points.shape),
+        faces,
+        fallback,
+        color,
     )

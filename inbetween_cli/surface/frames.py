@@ -150,11 +150,12 @@ def build(
     errors = {n: np.zeros(frames.size) for n in rigs}
     closed = {n: measure.encloses(r.basis, r.keys) for n, r in rigs.items()}
     volumes = {n: np.zeros(frames.size) for n in rigs if closed[n]}
+    colors = {n: _rgba(r.source.style.color) for n, r in rigs.items()}
     for j, number in enumerate(frames.tolist()):
         meshes: list[PatchMesh] = []
         for name, rig in rigs.items():
             grid = cvs[name][j]
-            meshes.append(sample_mesh(name, rig.basis, grid, *grids[name]))
+            meshes.append(sample_mesh(name, rig.basis, grid, *grids[name], colors[name]))
             areas[name][j], errors[name][j] = measure.area(rig.basis, grid)
             if closed[name]:
                 volumes[name][j] = abs(measure.signed_volume(rig.basis, grid))
@@ -164,6 +165,12 @@ def build(
     ties = check_ties(loaded, times)
     files[SUMMARY] = summary_bytes(frames, times, measures, ties, grids)
     return Result(frames, files, measures, ties, grids)
+
+
+def _rgba(color: str | None) -> tuple[int, int, int, int] | None:
+    from ..scene.colors import parse_color
+
+    return None if color is None else parse_color(color)
 
 
 def summary_bytes(

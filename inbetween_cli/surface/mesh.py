@@ -6,7 +6,8 @@ Every writer returns bytes, the same bytes for the same surfaces.
   precision (``repr`` of the float, which reads back exactly), faces ``f a//a b//b c//c``
   with 1-based indices. Needs no extra package.
 - ``.glb``: one mesh and node per curve, named after it, with ``POSITION``, ``NORMAL``
-  and triangle indices. glTF stores ``float32``: positions are rounded to single
+  and triangle indices (an animated surface with a ``color`` also gets a material of
+  that base colour). glTF stores ``float32``: positions are rounded to single
   precision (about 7 digits).
 - ``.stl``: binary STL, all curves in one triangle list, the header 80 zero bytes;
   ``float32`` and facet normals only (STL has no vertex normals).
@@ -83,13 +84,18 @@ def _trimesh() -> Any:
 
 def _mesh(surface: Surface) -> Any:
     trimesh = _trimesh()
-    return trimesh.Trimesh(
+    out = trimesh.Trimesh(
         vertices=surface.vertices,
         faces=surface.faces,
         vertex_normals=surface.vertex_normals,
         process=False,
         validate=False,
     )
+    color = getattr(surface, "color", None)  # an animated surface's style: its glTF material
+    if color is not None:
+        material = trimesh.visual.material.PBRMaterial(name=surface.name, baseColorFactor=list(color))
+        out.visual = trimesh.visual.TextureVisuals(material=material)
+    return out
 
 
 def glb_bytes(surfaces: Sequence[Surface]) -> bytes:
