@@ -139,8 +139,10 @@ def _table(report: Any) -> list[str]:
             for p in c.parts:
                 if p.verdict == "guaranteed":
                     continue
-                for name, reason, fix in failures(p):
+                for name, reason, detail, fix in failures(p):
                     lines.append(f"      {p.label}: {name}: {reason}")
+                    if detail:
+                        lines.append(f"        {detail}")
                     if fix:
                         lines.append(f"        fix: {fix}")
     return lines

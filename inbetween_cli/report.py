@@ -24,10 +24,15 @@ class _Out(BaseModel):
 
 
 class CriterionReport(_Out):
-    """One association criterion: pass or fail, and why."""
+    """One association criterion: pass or fail, why (in plain words, then the math), and what to do."""
 
     ok: bool
-    reason: str
+    reason: str = Field(description="Why it holds or fails, in plain words: curves, keys, px, degrees.")
+    detail: str | None = Field(
+        None,
+        description="The math behind the reason: the formula or linear map, the support CVs, the citation "
+        "of docs/theory.md (null when there is none).",
+    )
     fix: str | None = Field(None, description="What to do about it, when it fails (else null).")
 
 
@@ -178,7 +183,12 @@ def part_report(p: PartResult) -> PartReport:
         kind=p.kind,
         verdict=p.verdict,
         criteria={
-            k: CriterionReport(ok=p.criteria[k].ok, reason=p.criteria[k].reason, fix=p.criteria[k].fix)
+            k: CriterionReport(
+                ok=p.criteria[k].ok,
+                reason=p.criteria[k].reason,
+                detail=p.criteria[k].detail,
+                fix=p.criteria[k].fix,
+            )
             for k in CRITERIA
         },
         max_residual=max_residual,
@@ -320,9 +330,13 @@ def first_failure(p: PartReport) -> str | None:
     return None
 
 
-def failures(p: PartReport) -> list[tuple[str, str, str | None]]:
-    """Every failing criterion: ``(name, reason, fix)``, in :data:`CRITERIA` order."""
-    return [(n, p.criteria[n].reason, p.criteria[n].fix) for n in CRITERIA if not p.criteria[n].ok]
+def failures(p: PartReport) -> list[tuple[str, str, str | None, str | None]]:
+    """Every failing criterion: ``(name, reason, detail, fix)``, in :data:`CRITERIA` order."""
+    return [
+        (n, p.criteria[n].reason, p.criteria[n].detail, p.criteria[n].fix)
+        for n in CRITERIA
+        if not p.criteria[n].ok
+    ]
 
 
 def verdict_text(
@@ -408,6 +422,8 @@ def to_markdown(report: Report) -> str:
             for name in CRITERIA:
                 crit = p.criteria[name]
                 lines.append(f"  - {'pass' if crit.ok else 'FAIL'} {name}: {crit.reason}")
+                if crit.detail:
+                    lines.append(f"    - {crit.detail}")
                 if crit.fix and not crit.ok:
                     lines.append(f"    - fix: {crit.fix}")
         lines.append("")

@@ -62,12 +62,18 @@ EXPECTED: dict[str, dict[str, str]] = {
 #: (sample, constraint) → (the criterion that fails, a phrase of its reason), for every
 #: part of the constraint that is not guaranteed.
 REASONS: dict[tuple[str, str], tuple[str, str]] = {
-    ("mickey.yaml", "head-area"): ("linear", "quadratic in the CVs"),
+    ("mickey.yaml", "head-area"): ("linear", "an area is not kept by interpolation"),
     ("mickey-b1.yaml", "nose-on-head"): ("linear", "the parameter of head moves between keys"),
-    ("clamped.yaml", "boat-on-sea"): ("unique", "superposition on random data fails"),
+    ("clamped.yaml", "boat-on-sea"): ("unique", "not a fixed mix of the keys"),
     ("tcb-mismatch.yaml", "tail-on-body"): ("conformity", "different tension at t=24 (0.2 vs 0)"),
-    ("angle-distance-free.yaml", "bob-distance"): ("linear", "restricted form a = b + τ"),
-    ("angle-distance-free.yaml", "bob-angle"): ("linear", "restricted form a' = σ·Rot(φ)·b'"),
+    ("angle-distance-free.yaml", "bob-distance"): (
+        "linear",
+        "the offset vector between the two points changes",
+    ),
+    ("angle-distance-free.yaml", "bob-angle"): (
+        "linear",
+        "the turn or length ratio between the two tangents changes",
+    ),
 }
 
 

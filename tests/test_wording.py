@@ -4,11 +4,14 @@ frame", "1 curve"), and the main --help lists every command.
 
 from __future__ import annotations
 
+import re
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
 
+from inbetween_cli import cli
 from inbetween_cli.cli import main
 
 #: One curve, two keys, no constraint.
@@ -66,9 +69,57 @@ def test_render_of_one_frame_says_1_frame(one_curve: Path, tmp_path: Path) -> No
     assert "1 frames" not in output
 
 
+#: A count and a noun the commands print: ``5 frames``, ``1 file``.
+COUNTED = re.compile(r"\b(\d+) (file|frame|curve|key|CV|scene)(s?)\b")
+
+
+def assert_number_agrees(output: str) -> None:
+    """Every ``N noun`` in ``output`` takes the singular for 1 and the plural for any other count."""
+    found = COUNTED.findall(output)
+    assert found, output
+    for n, noun, s in found:
+        assert (s == "") == (n == "1"), f"{n} {noun}{s} in {output!r}"
+
+
+def render_one_and_several(one_curve: Path, tmp_path: Path) -> str:
+    """What `render` prints for 1 frame, for 5, and for 5 again with --resume."""
+    out = [
+        run("render", str(one_curve), "-o", str(tmp_path / "one"), "--frames", "2:2", "--jobs", "1"),
+        run("render", str(one_curve), "-o", str(tmp_path / "five"), "--jobs", "1"),
+        run("render", str(one_curve), "-o", str(tmp_path / "five"), "--jobs", "1", "--resume"),
+    ]
+    return "".join(out)
+
+
 def test_render_of_several_frames_keeps_the_plural(one_curve: Path, tmp_path: Path) -> None:
-    output = run("render", str(one_curve), "-o", str(tmp_path / "out"), "--jobs", "1")
+    output = render_one_and_several(one_curve, tmp_path)
     assert "wrote 12 files for 5 frames to" in output  # 5 × (svg, png) and the two reports
+    assert "wrote 2 files for 5 frames to" in output  # --resume: only the reports
+    assert "files for 1 frame to" in output
+    assert_number_agrees(output)
+
+
+def always_plural(n: int, noun: str) -> str:
+    return f"{n} {noun}s"  # the wording before counts of one took the singular
+
+
+def always_singular(n: int, noun: str) -> str:
+    return f"{n} {noun}"
+
+
+def plural_above_one_digit(n: int, noun: str) -> str:
+    return f"{n} {noun}{'s' if n > 9 else ''}"
+
+
+@pytest.mark.parametrize("wrong", [always_plural, always_singular, plural_above_one_digit])
+def test_the_plural_check_fails_on_a_wrong_wording(
+    one_curve: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, wrong: Callable[[int, str], str]
+) -> None:
+    """The check above guards the wording: each deliberately wrong one fails it."""
+    monkeypatch.setattr(cli, "_count", wrong)
+    output = render_one_and_several(one_curve, tmp_path)
+    with pytest.raises(AssertionError):
+        assert_number_agrees(output)
 
 
 def test_snap_of_one_key_says_1_key_moved(tmp_path: Path) -> None:

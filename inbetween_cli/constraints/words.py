@@ -1,7 +1,10 @@
 """The checker's words: number formats and the reasons of the criteria every kind shares.
 
-Reasons say what holds or fails and what to act on. The reasons of a kind's own
-``linear`` criterion and its labels live with the kind (:mod:`.kinds`).
+Every criterion has a plain ``reason`` an animator reads (what holds or fails, in the
+scene's words: curves, keys, px, degrees), a ``detail`` with the math behind it (the
+formula, the linear map, the support CVs, the citation of docs/theory.md) and, when it
+fails, a ``fix``. The words of a kind's own ``linear`` criterion and its labels live
+with the kind (:mod:`.kinds`).
 """
 
 from __future__ import annotations
@@ -33,6 +36,16 @@ def param_text(at: object) -> str:
     return str(at)
 
 
+#: The citation of docs/theory.md for a constraint that is not a linear map.
+NOT_LINEAR = 'docs/theory.md, "What is not a linear map"'
+
+
+def and_list(names: tuple[str, ...] | list[str]) -> str:
+    """``nose``, ``nose and head``, ``a, b and c``."""
+    names = list(names)
+    return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " and " + names[-1]
+
+
 def primed(text: str) -> str:
     """``nose' at start`` from ``nose at start``: the derivative at a point, for labels."""
     return text.replace(" at ", "' at ", 1)
@@ -42,13 +55,19 @@ def primed(text: str) -> str:
 
 
 def keys_hold(curves: tuple[str, ...], t: float, residual: float, unit: str) -> str:
-    """Criterion 2 holds: the worst key and its residual."""
-    return f"holds at every key of {', '.join(curves)} (worst {at_t(t)}: {fmt(residual)} {unit})"
+    """Criterion 2 holds (the numbers are in :func:`keys_detail`)."""
+    return f"holds at every key of {and_list(curves)}"
 
 
 def keys_fail(t: float, residual: float, unit: str, tolerance: float) -> str:
-    """Criterion 2 fails at the key ``t``."""
-    return f"fails at the key {at_t(t)}: residual {fmt(residual)} {unit} > tolerance {fmt(tolerance)}"
+    """Criterion 2 fails at the key ``t``: by how much, in the part's unit."""
+    return f"fails at the key {at_t(t)}: off by {fmt(residual)} {unit}, more than the tolerance {fmt(tolerance)} {unit}"
+
+
+def keys_detail(t: float, residual: float, unit: str, tolerance: float) -> str:
+    """Criterion 2's math: the worst key's residual against the tolerance."""
+    op = "≤" if residual <= tolerance else ">"
+    return f"worst key {at_t(t)}: residual {fmt(residual)} {unit} {op} tolerance {fmt(tolerance)} {unit}"
 
 
 # --- linear (shared parts) ------------------------------------------------------------------
@@ -56,17 +75,42 @@ def keys_fail(t: float, residual: float, unit: str, tolerance: float) -> str:
 
 def moving_parameter(curve: str, text: str) -> str:
     """Criterion 1 fails: a parameter of ``curve`` moves between keys (``text``: ``nose at (...)``)."""
-    return f'the parameter of {curve} moves between keys {text.split(" at ", 1)[1]}: not one fixed linear map (docs/theory.md, "What is not a linear map")'
+    return (
+        f"the parameter of {curve} moves between keys {text.split(' at ', 1)[1]}: interpolation keeps "
+        "an attachment at a fixed parameter only"
+    )
+
+
+def moving_detail(curve: str) -> str:
+    """Criterion 1's math for a moving parameter."""
+    return (
+        f"the basis row of {curve} changes with t: not one fixed linear map A x = b of the CVs ({NOT_LINEAR})"
+    )
 
 
 def weights_sum(text: str, deviation: float) -> str:
     """An affine map holds: every frame's weights sum to one."""
-    return f"{text}; every frame's weights sum to one (within {fmt(deviation)})"
+    return f"{text}: kept by interpolation, since every frame's weights sum to one"
+
+
+def weights_sum_detail(detail: str | None, deviation: float) -> str:
+    """An affine map's math when it holds (extension A)."""
+    lead = f"{detail}; " if detail else ""
+    return f"{lead}Σ_λ α_λ(t) = 1 on every frame, within {fmt(deviation)} (extension A)"
 
 
 def weights_do_not_sum(text: str, curve: str, deviation: float) -> str:
     """An affine map fails: ``curve``'s weights do not sum to one (extension A)."""
-    return f"{text}, but the weights of {curve} do not sum to one (off by {fmt(deviation)}), so the offset is not kept (extension A)"
+    return f"{text}, but the weights of {curve} do not sum to one (off by {fmt(deviation)}), so the offset is not kept"
+
+
+def weights_do_not_sum_detail(detail: str | None, curve: str, deviation: float) -> str:
+    """An affine map's math when ``curve``'s weights do not sum to one."""
+    lead = f"{detail}; " if detail else ""
+    return (
+        f"{lead}Σ_λ α_λ(t) of {curve} is off 1 by {fmt(deviation)}: an affine map is kept only "
+        "when the weights sum to one (extension A)"
+    )
 
 
 # --- conformity -----------------------------------------------------------------------------
@@ -74,7 +118,11 @@ def weights_do_not_sum(text: str, curve: str, deviation: float) -> str:
 
 def one_curve(name: str) -> str:
     """Criterion 3 holds trivially: one curve."""
-    return f"one curve ({name}): its CVs share one trajectory"
+    return f"one curve ({name}): all its CVs move with the same timing"
+
+
+#: Criterion 3's math for one curve.
+ONE_CURVE_DETAIL = "its CVs share one trajectory: the same weights α_λ(t) for every CV"
 
 
 def none_moves(names: tuple[str, ...]) -> str:
@@ -85,22 +133,29 @@ def none_moves(names: tuple[str, ...]) -> str:
 def static_but_unsummed(static: str, moving: str, deviation: float) -> str:
     """Criterion 3 fails: a curve that does not move, another whose weights do not sum to one."""
     return (
-        f"{static} has one key (it does not move), but the weights of {moving} do not sum "
-        f"to one (off by {fmt(deviation)}), so {moving} does not stay on it"
+        f"{static} has one key (it does not move), but the interpolation of {moving} does not keep "
+        f"a still point still, so {moving} does not stay on it"
     )
+
+
+def static_but_unsummed_detail(moving: str, deviation: float) -> str:
+    """Criterion 3's math: the moving curve's weights do not sum to one (extension A)."""
+    return f"the weights of {moving} do not sum to one (off by {fmt(deviation)}), so b − A_S x_S is not kept (extension A)"
 
 
 def static_note(static: list[str], moving: list[str]) -> str:
-    """Which curves have one key, and that the others' weights sum to one."""
-    held = ", ".join(static)
-    return (
-        f"{held} {'has' if len(static) == 1 else 'have'} one key and {', '.join(moving)}'s weights sum to one"
-    )
+    """Which curves have one key (they do not move)."""
+    return f"{and_list(static)} {'has' if len(static) == 1 else 'have'} one key (it does not move)"
+
+
+def static_note_detail(moving: list[str]) -> str:
+    """The math of a static curve: the moving curves' weights sum to one (extension A)."""
+    return f"the weights of {and_list(moving)} sum to one: a curve with one key is conformal with any such track (extension A)"
 
 
 def static_conformal(note: str) -> str:
     """Criterion 3 holds: one moving curve, the rest static (extension A)."""
-    return f"{note}: a curve that does not move is conformal with it (extension A)"
+    return f"{note}: a curve that does not move is conformal with the one that does"
 
 
 def same_weights(
@@ -119,13 +174,22 @@ def same_weights(
         takes = "takes its" if one else "take their"
         lead = f"{' and '.join(takers)} {takes} timing from {roots.pop()} (timing_of), so "
         how = " by construction"
-    return f"{lead}{' and '.join(names)} interpolate their CVs with the same weights{how} (support: {support}){also}"
+    return f"{lead}{' and '.join(names)} interpolate their CVs with the same weights{how}{also}"
+
+
+def same_weights_detail(support: str, note: str = "") -> str:
+    """Criterion 3's math when it holds: the support CVs (and the static curves' extension A)."""
+    return f"equal weights α_λ(t) on the support: {support}" + (f"; {note}" if note else "")
 
 
 def different_weights(reasons: list[str], diff: float, support: str) -> str:
-    """Criterion 3 fails: why the tracks differ (or by how much their weights do)."""
-    shown = reasons or [f"their weights differ by up to {fmt(diff)}"]
-    return "; ".join(shown) + f" (support: {support})"
+    """Criterion 3 fails: why the tracks differ, in the scene's fields."""
+    return "; ".join(reasons or ["their timing differs"])
+
+
+def different_weights_detail(diff: float, support: str) -> str:
+    """Criterion 3's math when it fails: how far the weights are apart, on which CVs."""
+    return f"their weights α_λ(t) differ by up to {fmt(diff)}; support: {support}"
 
 
 @dataclass(frozen=True)
@@ -188,18 +252,42 @@ def track_differences(a: str, ta: Track, b: str, tb: Track) -> list[str]:
 
 def not_superposable(name: str, method: str, error: float) -> str:
     """Criterion 4 fails: the method is not linear in the data."""
-    return f"{name} uses {method}: superposition on random data fails by {fmt(error)}, so its trajectories are not linear in the data"
+    return (
+        f"{name} uses {method}: its in-betweens are not a fixed mix of the keys, so what holds at "
+        "the keys can fail between them"
+    )
+
+
+def not_superposable_detail(error: float) -> str:
+    """Criterion 4's math: superposition fails."""
+    return f"superposition on random data fails by {fmt(error)}: the trajectories are not linear in the data (extension C)"
 
 
 def ill_conditioned(name: str, method: str, cond: float, limit: float) -> str:
     """Criterion 4 fails: the global system is (numerically) singular."""
-    return f"{name} uses {method}: its global system is ill-conditioned (condition number {fmt(cond)} > {fmt(limit)}); keys too close in time"
+    return f"{name} uses {method}: its keys are too close in time for one well-defined spline"
+
+
+def ill_conditioned_detail(cond: float, limit: float) -> str:
+    """Criterion 4's math: the condition number of the global system."""
+    return f"the global system is ill-conditioned (condition number {fmt(cond)} > {fmt(limit)}): not unique in floating point"
 
 
 def linear_and_unique(name: str, method: str, error: float, cond: float | None) -> str:
-    """Criterion 4 holds (with the condition number of a global system, when there is one)."""
+    """Criterion 4 holds (the numbers are in :func:`linear_and_unique_detail`)."""
+    return linear_and_unique_all([name], method)
+
+
+def linear_and_unique_all(names: list[str], method: str) -> str:
+    """Criterion 4 holds for every curve of ``names``, which all use ``method``."""
+    uses, their = ("uses", "its") if len(names) == 1 else ("use", "their")
+    return f"{and_list(names)} {uses} {method}: {their} in-betweens are one fixed mix of the keys"
+
+
+def linear_and_unique_detail(name: str, error: float, cond: float | None) -> str:
+    """Criterion 4's math when it holds: superposition error, and the condition number of a global system."""
     extra = f", condition number {fmt(cond)}" if cond is not None else ""
-    return f"{name} uses {method}: linear in the data (superposition error {fmt(error)}) and unique{extra}"
+    return f"{name}: linear in the data (superposition error {fmt(error)}) and unique{extra}"
 
 
 # --- fixes: what to do when a criterion fails ---------------------------------------------

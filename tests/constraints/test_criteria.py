@@ -37,6 +37,11 @@ def only_failing(r: ConstraintResult, criterion: str) -> list[str]:
     return reasons
 
 
+def details(r: ConstraintResult, criterion: str) -> list[str]:
+    """The math line (``detail``) of ``criterion`` in every part."""
+    return [part.criteria[criterion].detail or "" for part in r.parts]
+
+
 def snapped(data: dict[str, Any]) -> dict[str, Any]:
     keys, _ = snap_keys(validated(data), shorten=False)
     for name, curve in data["curves"].items():
@@ -78,7 +83,8 @@ def test_area_is_not_linear() -> None:
     r = result(mickey([{"kind": "area", "curve": "head"}]))
     assert r.verdict == "violated"
     (reason,) = only_failing(r, "linear")
-    assert "quadratic" in reason
+    assert reason == "head's area can change between keys: an area is not kept by interpolation"
+    assert "quadratic" in details(r, "linear")[0]
 
 
 @pytest.mark.parametrize("kind", ["inside", "outside"])
@@ -110,7 +116,8 @@ def test_constraint_false_at_one_key_is_broken_at_keys() -> None:
     point, tangent = r.parts
     assert point.verdict == tangent.verdict == "broken-at-keys"
     reason = only_failing(r, "keys")[0]
-    assert reason.startswith("fails at the key t=24: residual 3 px > tolerance 0.0008"), reason
+    assert reason.startswith("fails at the key t=24: off by 3 px, more than the tolerance 0.0008 px"), reason
+    assert details(r, "keys")[0] == "worst key t=24: residual 3 px > tolerance 0.0008 px"
     assert point.worst_key_t == 24
     assert point.worst_key_residual == pytest.approx(3.0)
 
@@ -209,7 +216,8 @@ def test_nonlinear_method_on_one_curve_breaks_conformity_and_linearity() -> None
         bad = failing(part)
         assert set(bad) == {"conformity", "unique"}
         assert bad["conformity"].startswith("nose uses clamped, head uses tcb")
-        assert bad["unique"].startswith("nose uses clamped: superposition")
+        assert bad["unique"].startswith("nose uses clamped: its in-betweens are not a fixed mix of the keys")
+        assert (part.criteria["unique"].detail or "").startswith("superposition on random data fails")
 
 
 def test_end_condition_difference_breaks_conformity() -> None:
@@ -226,8 +234,8 @@ def test_end_condition_difference_breaks_conformity() -> None:
 def test_clamped_on_both_curves_is_conformal_but_not_linear() -> None:
     r = result(mickey([ATTACH], method="clamped"))
     assert r.verdict == "violated"  # the nonlinear tangents do pull the nose off the head
-    for reason in only_failing(r, "unique"):
-        assert "superposition" in reason
+    for reason, detail in zip(only_failing(r, "unique"), details(r, "unique"), strict=True):
+        assert "superposition" in detail
         assert reason.startswith("nose uses clamped")
     for part in r.parts:
         assert part.criteria["conformity"].ok
@@ -237,15 +245,16 @@ def test_natural_with_keys_extremely_close_is_ill_conditioned() -> None:
     """Real path, no patching: keys 1e-12 frames apart make the natural system singular."""
     r = result(mickey([ATTACH], rotations={0: 0.0, 1e-12: 35.0, 2e-12: -25.0}, method="natural"))
     assert r.verdict == "observed"  # every frame after 2e-12 holds the last key exactly
-    for reason in only_failing(r, "unique"):
-        assert reason.startswith("nose uses natural: its global system is ill-conditioned (condition number")
-        assert "> 1e+10); keys too close in time" in reason
+    for reason, detail in zip(only_failing(r, "unique"), details(r, "unique"), strict=True):
+        assert reason == "nose uses natural: its keys are too close in time for one well-defined spline"
+        assert detail.startswith("the global system is ill-conditioned (condition number")
+        assert "> 1e+10)" in detail
 
 
 def test_natural_with_ordinary_keys_reports_its_condition_number() -> None:
     r = result(mickey([ATTACH], method="natural"))
     assert r.verdict == "guaranteed"
-    assert "unique, condition number" in r.parts[0].criteria["unique"].reason
+    assert "unique, condition number" in (r.parts[0].criteria["unique"].detail or "")
 
 
 def test_condition_threshold_is_what_decides(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -255,8 +264,9 @@ def test_condition_threshold_is_what_decides(monkeypatch: pytest.MonkeyPatch) ->
     monkeypatch.setattr(criteria_module, "MAX_CONDITION", 10.0)
     r = result(mickey([ATTACH], method="natural"))
     assert r.verdict == "observed"
-    for reason in only_failing(r, "unique"):
-        assert f"(condition number {cond:.3g} > 10)" in reason
+    only_failing(r, "unique")
+    for detail in details(r, "unique"):
+        assert f"(condition number {cond:.3g} > 10)" in detail
     assert result(mickey([ATTACH], method="tcb")).verdict == "guaranteed"
 
 
@@ -279,7 +289,7 @@ def test_translate_is_guaranteed_because_weights_sum_to_one() -> None:
     r = result(translated_scene())
     assert r.verdict == "guaranteed"
     (part,) = r.parts
-    assert "affine" in part.criteria["linear"].reason
+    assert "affine" in (part.criteria["linear"].detail or "")
     assert "weights sum to one" in part.criteria["linear"].reason
     assert part.max_residual < 1e-9
 

@@ -149,8 +149,10 @@ def test_distance_of_a_pair_translating_together_is_guaranteed() -> None:
     r = result(data)
     assert r.verdict == "guaranteed"
     reason = r.parts[0].criteria["linear"].reason
-    assert reason.startswith("restricted form a = b + τ with τ = (-160, 50) holds at every key")
+    assert reason.startswith("the offset between the two points is the same (-160, 50) px at every key")
     assert "weights sum to one" in reason
+    detail = r.parts[0].criteria["linear"].detail or ""
+    assert detail.startswith("restricted form a = b + τ with τ = (-160, 50) holds at every key")
     assert r.parts[0].max_residual < 1e-9
 
 
@@ -164,8 +166,8 @@ def test_distance_whose_offset_rotates_is_not_guaranteed() -> None:
     part = r.parts[0]
     assert part.criteria["keys"].ok  # same length at every key
     assert not part.criteria["linear"].ok
-    assert "fails at t=24" in part.criteria["linear"].reason
-    assert "the offset vector changes" in part.criteria["linear"].reason
+    assert "fails at t=24" in (part.criteria["linear"].detail or "")
+    assert "the offset vector between the two points changes" in part.criteria["linear"].reason
 
 
 def test_distance_value_given() -> None:
@@ -185,8 +187,8 @@ def test_angle_of_tangents_rotating_together_is_guaranteed() -> None:
     )
     r = result(data)
     assert r.verdict == "guaranteed"
-    reason = r.parts[0].criteria["linear"].reason
-    assert reason.startswith("restricted form a' = σ·Rot(φ)·b' with σ=1, φ=90° from the first key holds")
+    detail = r.parts[0].criteria["linear"].detail or ""
+    assert detail.startswith("restricted form a' = σ·Rot(φ)·b' with σ=1, φ=90° from the first key holds")
     assert r.parts[0].max_residual < 1e-12
     assert r.parts[0].unit == "degrees"
 
@@ -203,8 +205,8 @@ def test_angle_whose_magnitude_ratio_changes_is_not_guaranteed() -> None:
     assert r.verdict == "observed"  # the directions never change, so neither does the angle
     part = r.parts[0]
     assert part.criteria["keys"].ok
-    reason = part.criteria["linear"].reason
-    assert "fails at t=24 (rotation or magnitude ratio changes; relative error 0.5)" in reason
+    detail = part.criteria["linear"].detail or ""
+    assert "fails at t=24 (rotation or magnitude ratio changes; relative error 0.5)" in detail
 
 
 def test_angle_with_changing_ratio_while_turning_is_violated() -> None:

@@ -122,8 +122,17 @@ def test_report_md_has_summary_and_every_constraint(rendered: tuple[Path, Path, 
     for c in report.constraints:
         assert f"## {c.name} ({c.kind}): {c.verdict}" in md
         assert f"| {c.name} | {c.kind} | {c.verdict} |" in md
-    assert "FAIL linear: an area is quadratic in the CVs" in md
     assert "pass conformity: nose and head interpolate their CVs with the same weights" in md
+    # a failing criterion: the plain reason, the math on a line of its own, then the fix
+    lines = md.splitlines()
+    i = lines.index(
+        "  - FAIL linear: head's area can change between keys: an area is not kept by interpolation"
+    )
+    assert (
+        lines[i + 1]
+        == '    - an area is quadratic in the CVs, not a linear map (docs/theory.md, "What is not a linear map")'
+    )
+    assert lines[i + 2].startswith("    - fix: cannot be guaranteed by the theorem")
 
 
 def test_validate_json_equals_the_rendered_report(rendered: tuple[Path, Path, Any]) -> None:
@@ -162,11 +171,50 @@ def test_validate_table_names_the_failing_criterion(tmp_path: Path) -> None:
     lines = res.stdout.splitlines()
     assert lines[1].endswith("3 constraints: 1 guaranteed, 1 observed, 1 violated, 0 broken-at-keys")
     assert any(line.split()[:3] == ["violated", "head-area", "area"] for line in lines)
-    assert (
-        '      area: head encloses A₀: linear: an area is quadratic in the CVs, not a linear map (docs/theory.md, "What is not a linear map")'
-        in lines
+    i = lines.index(
+        "      area: head encloses A₀: linear: head's area can change between keys: an area is not kept by interpolation"
     )
+    assert (
+        lines[i + 1]
+        == '        an area is quadratic in the CVs, not a linear map (docs/theory.md, "What is not a linear map")'
+    )
+    assert lines[i + 2].startswith("        fix: cannot be guaranteed by the theorem")
     assert any(line.split()[:2] == ["guaranteed", "nose-on-head"] for line in lines)
+
+
+def test_criteria_carry_reason_detail_and_fix(tmp_path: Path) -> None:
+    """report.json: every criterion has ok, reason, detail, fix in that order; a failing one has all three."""
+    res = run("validate", "--json", str(write(tmp_path, SCENES["violated"]())))
+    rep = json.loads(res.stdout)["files"][0]["report"]
+    assert not schema_errors(rep)
+    for c in rep["constraints"]:
+        for p in c["parts"]:
+            for crit in p["criteria"].values():
+                assert list(crit) == ["ok", "reason", "detail", "fix"]
+                if not crit["ok"]:
+                    assert crit["reason"] and crit["detail"] and crit["fix"]
+                    assert crit["detail"] not in crit["reason"]
+    area = rep["constraints"][2]["parts"][0]["criteria"]["linear"]
+    assert area["reason"] == "head's area can change between keys: an area is not kept by interpolation"
+    assert area["detail"].startswith("an area is quadratic in the CVs, not a linear map")
+
+
+def test_merge_carries_the_detail(tmp_path: Path) -> None:
+    from inbetween_cli.report import merge, to_markdown
+
+    scene = str(write(tmp_path, SCENES["violated"]()))
+    halves = [
+        Report.model_validate(
+            json.loads(run("validate", "--json", "--frames", f, scene).stdout)["files"][0]["report"]
+        )
+        for f in ("0:20", "21:48")
+    ]
+    merged = merge(halves)
+    whole = Report.model_validate(json.loads(run("validate", "--json", scene).stdout)["files"][0]["report"])
+    got = [p.criteria for c in merged.constraints for p in c.parts]
+    assert got == [p.criteria for c in whole.constraints for p in c.parts]
+    assert any(crit.detail for criteria in got for crit in criteria.values() if not crit.ok)
+    assert "    - an area is quadratic in the CVs" in to_markdown(merged)
 
 
 def test_report_schema_is_not_stale() -> None:

@@ -69,6 +69,7 @@ def test_static_curve_needs_weights_summing_to_one(monkeypatch: pytest.MonkeyPat
     part = check(scene())
     reason = part.criteria["conformity"].reason
     assert not part.criteria["conformity"].ok
-    assert "floor has one key" in reason and "do not sum to one (off by 0.1)" in reason
+    assert "floor has one key" in reason and "does not keep a still point still" in reason
+    assert "do not sum to one (off by 0.1)" in (part.criteria["conformity"].detail or "")
     assert part.verdict != "guaranteed"
     assert np.isfinite(part.max_residual)

@@ -146,8 +146,8 @@ def test_zero_tangent_in_tangent_and_angle_constraints(tmp_path: Path) -> None:
     inferred = part(rep, "tangent-inferred")
     assert inferred["verdict"] == "broken-at-keys"
     assert inferred["criteria"]["keys"]["reason"] == (
-        "fails at the key t=4: residual 1 relative > tolerance 1e-06; σ = 0 was inferred at the first key, "
-        "where the tangent of hand at start is zero at t=0 (coincident CVs?); give scale: or move those CVs apart"
+        "fails at the key t=4: off by 1 relative, more than the tolerance 1e-06 relative; σ = 0 was inferred "
+        "at the first key, where the tangent of hand at start is zero at t=0 (coincident CVs?); give scale: or move those CVs apart"
     )
 
     # with σ given, the key at t=0 fails: a zero tangent cannot equal σ·(non-zero)
@@ -163,8 +163,8 @@ def test_zero_tangent_in_tangent_and_angle_constraints(tmp_path: Path) -> None:
     assert angle["verdict"] == "broken-at-keys"
     assert angle["worst_key"] == {"t": 0.0, "residual": pytest.approx(180.0)}
     assert angle["criteria"]["keys"]["reason"] == (
-        "fails at the key t=0: residual 180 degrees > tolerance 6e-05; the tangent of hand at start is zero "
-        "at t=0 (coincident CVs?), so no angle is defined there (it counts as 180°)"
+        "fails at the key t=0: off by 180 degrees, more than the tolerance 6e-05 degrees; the tangent of hand "
+        "at start is zero at t=0 (coincident CVs?), so no angle is defined there (it counts as 180°)"
     )
 
     # both sides zero everywhere: 0 = σ·0 holds; the angle between them is undefined (π)

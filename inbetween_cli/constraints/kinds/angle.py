@@ -17,7 +17,7 @@ import numpy as np
 
 from ...geom import shapes
 from ..criteria import Criterion
-from ..words import at_t, fmt, primed
+from ..words import NOT_LINEAR, at_t, fmt, primed
 from .base import RESTRICTED_NEAR, Array, LinearMap, PairPart, expands, register
 from .tangent import tangent_floor, zero_tangent_note
 
@@ -100,8 +100,10 @@ class AnglePart(PairPart[AngleParams]):
         if ev.rig.curves[self.a.curve].dim != 2:
             return Criterion(
                 False,
-                "an angle between 3D tangents is not a linear map; only the 2D restricted form a' = σ·Rot(φ)·b' is checked",
+                "an angle between 3D tangents is not kept by interpolation",
                 FIX_ANGLE_3D,
+                detail="not a linear map of the CVs; only the 2D restricted form a' = σ·Rot(φ)·b' is checked "
+                f"({NOT_LINEAR})",
             )
         keys = ev.key_index(self.curves)
         ea, eb = ev.side(self.a, 1, keys), ev.side(self.b, 1, keys)
@@ -114,11 +116,20 @@ class AnglePart(PairPart[AngleParams]):
         worst = int(np.argmax(r))
         form = f"a' = σ·Rot(φ)·b' with σ={fmt(sigma)}, φ={fmt(to_degrees(phi))}° from the first key"
         if r[worst] <= radians(self.tolerance):  # a relative error: the tolerance in radians
-            return Criterion(True, f"restricted form {form} holds at every key: a linear map")
+            return Criterion(
+                True,
+                f"the turn ({fmt(to_degrees(phi))}°) and length ratio ({fmt(sigma)}) between the two tangents "
+                "are the same at every key: kept by interpolation",
+                detail=f"restricted form {form} holds at every key: a linear map",
+            )
         return Criterion(
             False,
-            f"an angle is not a linear map, and its restricted form {form} fails at {at_t(ev.times[keys][worst])} (rotation or magnitude ratio changes; relative error {fmt(r[worst])})",
+            "an angle is not kept by interpolation, and here the turn or length ratio between the two "
+            f"tangents changes between keys (at {at_t(ev.times[keys][worst])})",
             FIX_ANGLE,
+            detail=f"an angle is not a linear map of the CVs; its restricted form {form} fails at "
+            f"{at_t(ev.times[keys][worst])} (rotation or magnitude ratio changes; relative error {fmt(r[worst])}) "
+            f"({NOT_LINEAR})",
         )
 
     def linear_map(self, ev: Evaluator, params: AngleParams) -> LinearMap | None:

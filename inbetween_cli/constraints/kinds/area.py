@@ -15,7 +15,7 @@ import numpy as np
 from ...geom import polymax, polytime, shapes
 from ..bounds import cv_poly, exact_bound, extrema
 from ..criteria import Criterion
-from ..words import FIX_QUADRATIC, fmt
+from ..words import FIX_QUADRATIC, NOT_LINEAR, fmt
 from .base import Array, Part, expands, register
 
 if TYPE_CHECKING:
@@ -109,8 +109,9 @@ class AreaPart(Part[AreaParams]):
         """Never: quadratic in the CVs."""
         return Criterion(
             False,
-            'an area is quadratic in the CVs, not a linear map (docs/theory.md, "What is not a linear map")',
+            f"{self.curve}'s area can change between keys: an area is not kept by interpolation",
             FIX_QUADRATIC,
+            detail=f"an area is quadratic in the CVs, not a linear map ({NOT_LINEAR})",
         )
 
 

@@ -22,7 +22,7 @@ import numpy as np
 
 from ...geom.basis import CurveBasis
 from ..criteria import Criterion
-from ..words import FIX_INEQUALITY
+from ..words import FIX_INEQUALITY, NOT_LINEAR
 from .base import Array, NoParams, Part, expands, register
 
 if TYPE_CHECKING:
@@ -131,9 +131,10 @@ class ContactPart(Part[NoParams]):
         """Never: the touching points move along the curves."""
         return Criterion(
             False,
-            "contact holds wherever the curves touch, at points that move along them: not a linear "
-            'map of the CVs (docs/theory.md, "What is not a linear map")',
+            "the curves can part or cross between keys: touching is not kept by interpolation",
             FIX_INEQUALITY,
+            detail="contact holds wherever the curves touch, at points that move along them: not a linear "
+            f"map of the CVs ({NOT_LINEAR})",
         )
 
 

@@ -100,7 +100,11 @@ class DerivativePart(PairPart[DerivativeParams]):
     def linear(self, ev: Evaluator, params: DerivativeParams) -> Criterion:
         """Always a linear map ``A x = 0`` at fixed parameters."""
         what = "tangent equality" if self.order == 1 else f"equality of derivatives of order {self.order}"
-        return Criterion(True, f"{what} at fixed parameters is a linear map of the CVs (A x = 0)")
+        return Criterion(
+            True,
+            f"{what} at fixed parameters: kept by interpolation",
+            detail="a linear map of the CVs (A x = 0)",
+        )
 
     def linear_map(self, ev: Evaluator, params: DerivativeParams) -> LinearMap | None:
         """``a^(k) − σ M b^(k) = 0``."""

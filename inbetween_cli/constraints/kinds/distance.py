@@ -15,7 +15,7 @@ import numpy as np
 
 from ..bounds import exact_bound, extrema, product, side_poly
 from ..criteria import Criterion, affine
-from ..words import FIX_QUADRATIC, at_t, fmt
+from ..words import FIX_QUADRATIC, NOT_LINEAR, at_t, fmt
 from .base import RESTRICTED_NEAR, Array, LinearMap, PairPart, expands, register
 
 if TYPE_CHECKING:
@@ -78,12 +78,18 @@ class DistancePart(PairPart[DistanceParams]):
         shown = ", ".join(fmt(v) for v in tau)
         if r[worst] <= self.tolerance:
             return affine(
-                ev, self, f"restricted form a = b + τ with τ = ({shown}) holds at every key: an affine map"
+                ev,
+                self,
+                f"the offset between the two points is the same ({shown}) px at every key",
+                f"restricted form a = b + τ with τ = ({shown}) holds at every key: an affine map",
             )
         return Criterion(
             False,
-            f"a distance is not a linear map, and its restricted form a = b + τ (τ = ({shown}) from the first key) fails at {at_t(ev.times[keys][worst])} by {fmt(r[worst])}: the offset vector changes",
-            "keep a − b the same vector at every key (then `inbetween snap` makes it exact); otherwise it "
+            "a distance is not kept by interpolation, and here the offset vector between the two points "
+            f"changes between keys (by {fmt(r[worst])} px at {at_t(ev.times[keys][worst])})",
+            detail=f"|a − b| is not a linear map of the CVs; its restricted form a = b + τ (τ = ({shown}) px from "
+            f"the first key) fails at {at_t(ev.times[keys][worst])} by {fmt(r[worst])} px ({NOT_LINEAR})",
+            fix="keep a − b the same vector at every key (then `inbetween snap` makes it exact); otherwise it "
             + FIX_QUADRATIC,
         )
 

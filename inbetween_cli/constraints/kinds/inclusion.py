@@ -16,7 +16,7 @@ import numpy as np
 from ...geom import shapes
 from ...geom.bezier import flatten
 from ..criteria import Criterion
-from ..words import FIX_INEQUALITY
+from ..words import FIX_INEQUALITY, NOT_LINEAR
 from .base import Array, NoParams, Part, expands, register
 
 if TYPE_CHECKING:
@@ -86,9 +86,10 @@ class OutlinePart(Part[NoParams]):
         """Never: an inequality."""
         return Criterion(
             False,
-            f"{self.noun} is an inequality over every point of the curve, not a linear map "
-            '(docs/theory.md, "What is not a linear map")',
+            f"{self.noun} can break between keys: an inequality that every point of the curve must meet "
+            "is not kept by interpolation",
             FIX_INEQUALITY,
+            detail=f"an inequality over every point of the curve, not a linear map ({NOT_LINEAR})",
         )
 
 

@@ -79,8 +79,14 @@ class PointPart(PairPart[NoParams]):
     def linear(self, ev: Evaluator, params: NoParams) -> Criterion:
         """A linear map ``A x = 0``, or affine with a translation."""
         if self.offset is not None and any(v != 0 for v in self.offset):
-            return affine(ev, self, "a transform with translation: an affine map A x = b, b ≠ 0")
-        return Criterion(True, "point equality at fixed parameters is a linear map of the CVs (A x = 0)")
+            return affine(
+                ev, self, "a point moved by a transform with a translation", "an affine map A x = b, b ≠ 0"
+            )
+        return Criterion(
+            True,
+            "point equality at fixed parameters: kept by interpolation",
+            detail="a linear map of the CVs (A x = 0)",
+        )
 
     def linear_map(self, ev: Evaluator, params: NoParams) -> LinearMap | None:
         """``a − M b = τ``."""
