@@ -116,6 +116,7 @@ PLACEMENT_WEIGHT = 1e-12
 RATIO_ITERATIONS = 60
 #: Gauss–Legendre points per arc-length integral of rule 4.
 RATIO_QUADRATURE = 16
+_GAUSS = np.polynomial.legendre.leggauss(RATIO_QUADRATURE)
 #: Rule 4 moves an added joint at most this fraction of the arc length to its neighbours.
 RATIO_WINDOW = 1.0 / 3.0
 
@@ -508,18 +509,6 @@ def _log_ratios(cvs: Array, degree: int, closed: bool) -> Array:
     return out
 
 
-def _arc_between(basis: CurveBasis, cvs: Array, u0: float, u1: Array) -> Array:
-    """Signed arc length from ``u0`` to each ``u1`` (same segment), Gauss–Legendre."""
-    x, w = np.polynomial.legendre.leggauss(RATIO_QUADRATURE)
-    seg = min(int(np.floor(u0)), basis.segments - 1)
-    a = u0 - seg
-    b = np.asarray(u1, dtype=np.float64) - seg
-    t = a + (b[:, None] - a) * (x[None, :] + 1.0) / 2.0
-    d = basis.matrix(np.full(t.size, seg), t.ravel(), order=1) @ cvs
-    speed = np.linalg.norm(d, axis=1).reshape(t.shape)
-    return (b - a) / 2.0 * (speed @ w)
-
-
 def _segment_arc(basis: CurveBasis, cvs: Array, seg: int) -> tuple[Array, Array]:
     """Local parameters ``s`` of one segment and the arc length from its start (chords)."""
     s = np.linspace(0.0, 1.0, 4 * ARC_SAMPLES + 1)
@@ -643,15 +632,17 @@ class _Moves:
         return a, b
 
     def placement(self, x: Array) -> tuple[Array, Array]:
-        """Arc-length displacement of each unknown (relative to the length), and its derivative."""
-        res = np.empty(len(self.unknown))
-        der = np.empty(len(self.unknown))
-        for c in range(len(self.unknown)):
-            seg = min(int(np.floor(self.x0[c])), self.basis.segments - 1)
-            res[c] = _arc_between(self.basis, self.given, float(self.x0[c]), np.array([x[c]]))[0] / self.total
-            d = self.basis.matrix(np.array([seg]), np.array([x[c] - seg]), order=1) @ self.given
-            der[c] = float(np.linalg.norm(d)) / self.total
-        return res, der
+        """Arc-length displacement of each unknown from ``x0`` over the length, and its derivative.
+
+        The arc length is the Gauss–Legendre quadrature of the speed.
+        """
+        seg = np.array([min(int(np.floor(v)), self.basis.segments - 1) for v in self.x0], dtype=np.int64)
+        a, b = self.x0 - seg, x - seg
+        t = a[:, None] + (b - a)[:, None] * (_GAUSS[0][None, :] + 1.0) / 2.0
+        d = self.basis.matrix(np.repeat(seg, t.shape[1]), t.ravel(), 1) @ self.given
+        speed = np.linalg.norm(d, axis=1).reshape(t.shape)
+        here = np.linalg.norm(self.basis.matrix(seg, b, 1) @ self.given, axis=1)
+        return (b - a) / 2.0 * (speed @ _GAUSS[1]) / self.total, here / self.total
 
     def apply(self, x: Array, degree: int, closed: bool) -> None:
         """Rebuild the key from the key as given with the unknowns at ``x`` (exact subdivision)."""
