@@ -108,8 +108,8 @@ def test_whole_segments_are_guaranteed_on_every_frame() -> None:
     assert (r.kind, part.kind, part.unit) == ("coincide", "coincide", "px")
     assert r.verdict == "guaranteed", {k: c.reason for k, c in part.criteria.items()}
     assert part.label == "coincide: nose from 0 to 1 on head from 1 to 2"
-    assert (
-        "whole segments of degree 3: their Bézier CVs are equal, in order" in part.criteria["linear"].reason
+    assert "whole segments of degree 3: their Bézier CVs are equal, in order" in (
+        part.criteria["linear"].detail or ""
     )
     assert part.tolerance == 8e-4  # the scene's point tolerance
     assert part.frame_residuals.shape == (49,) and np.all(part.frame_residuals < EXACT)
@@ -136,7 +136,7 @@ def test_a_reversed_range_takes_the_cvs_in_reverse_order() -> None:
     r = check(whole_scene(reverse=True), every=4)
     (part,) = r.parts
     assert r.verdict == "guaranteed"
-    assert "in reverse order" in part.criteria["linear"].reason
+    assert "in reverse order" in (part.criteria["linear"].detail or "")
     assert np.all(part.frame_residuals < EXACT)
     p, ev = part_and_checker(whole_scene(reverse=True))
     m = p.linear_map(ev, p.params(ev))
@@ -173,8 +173,8 @@ def test_a_range_inside_a_segment_is_a_linear_map_by_exact_subdivision() -> None
     """Not whole segments: r(λ) = s(1.2 + 0.5 λ) is still an equality of cubics in λ, linear in the CVs."""
     r = check(sub_scene(1.2, 1.7), every=4)
     (part,) = r.parts
-    assert "not whole segments of one degree" in part.criteria["linear"].reason
-    assert "equal where they agree at 4 points" in part.criteria["linear"].reason
+    assert "not whole segments of one degree" in (part.criteria["linear"].detail or "")
+    assert "equal where they agree at 4 points" in (part.criteria["linear"].detail or "")
     assert r.verdict == "guaranteed", {k: c.reason for k, c in part.criteria.items()}
     assert part.worst_key_residual < EXACT and np.all(part.frame_residuals < EXACT)
 
@@ -251,7 +251,7 @@ def test_b_splines_whole_spans() -> None:
     r = check(data, every=4)
     (part,) = r.parts
     assert r.verdict == "guaranteed"
-    assert "whole segments of degree 3" in part.criteria["linear"].reason
+    assert "whole segments of degree 3" in (part.criteria["linear"].detail or "")
     assert part.max_residual < EXACT
     p, ev = part_and_checker(data)
     m = p.linear_map(ev, p.params(ev))
@@ -428,8 +428,8 @@ def test_curves_of_different_degree() -> None:
     }
     r = check(S.scene(curves, [coincide((0, 1), (0, 1), "bar", "rail")]), every=4)
     (part,) = r.parts
-    assert "not whole segments of one degree" in part.criteria["linear"].reason
-    assert "agree at 4 points" in part.criteria["linear"].reason
+    assert "not whole segments of one degree" in (part.criteria["linear"].detail or "")
+    assert "agree at 4 points" in (part.criteria["linear"].detail or "")
     assert r.verdict == "guaranteed" and part.max_residual < EXACT
 
 

@@ -236,15 +236,16 @@ class CoincidePart(Part[CoincideParams]):
             order = "in reverse order" if (self.a.hi > self.a.lo) != (self.b.hi > self.b.lo) else "in order"
             return Criterion(
                 True,
-                f"{self.a.text} and {self.b.text} are whole segments of degree {ba.degree}: their Bézier CVs "
-                f"are equal, {order}, a linear map of the CVs (A x = 0)",
+                f"{self.a.text} and {self.b.text} lie on each other at fixed ranges: kept by interpolation",
+                detail=f"whole segments of degree {ba.degree}: their Bézier CVs are equal, {order}, a linear "
+                "map of the CVs (A x = 0)",
             )
         degree = max(ba.degree, bb.degree)
         return Criterion(
             True,
-            f"{self.a.text} and {self.b.text} are not whole segments of one degree: between joints both are "
-            f"polynomials of degree {degree} along the range, equal where they agree at {degree + 1} points, "
-            "a linear map of the CVs (A x = 0)",
+            f"{self.a.text} and {self.b.text} lie on each other at fixed ranges: kept by interpolation",
+            detail=f"not whole segments of one degree: between joints both are polynomials of degree {degree} "
+            f"along the range, equal where they agree at {degree + 1} points, a linear map of the CVs (A x = 0)",
         )
 
     def linear_map(self, ev: Evaluator, params: CoincideParams) -> LinearMap | None:
