@@ -96,21 +96,21 @@ def arcs(degrees, radius=100.0):
     return np.array(cvs) * radius
 
 
-def kinks(cvs, degree=3):
-    """Angle in degrees between the in and out handles at every joint of a closed curve."""
+def kinks(cvs, degree=3, closed=True):
+    """Angle in degrees between the in and out handles at every joint of a curve."""
     n = cvs.shape[0]
-    j = np.arange(0, n, degree)
+    j = np.arange(0 if closed else degree, n if closed else n - 1, degree)
     h_in, h_out = cvs[j] - cvs[j - 1], cvs[(j + 1) % n] - cvs[j]
     cross = np.abs(h_in[:, 0] * h_out[:, 1] - h_in[:, 1] * h_out[:, 0])
     return np.degrees(np.arctan2(cross, np.sum(h_in * h_out, axis=1)))
 
 
-def max_halfway_kink(keys, smooth=None):
+def max_halfway_kink(keys, smooth=None, closed=True):
     """Largest kink of the inbetweens of neighbouring keys (linear, t = 0.05 .. 0.95)."""
     worst = 0.0
     for a, b in zip(keys[:-1], keys[1:], strict=True):
         for t in np.linspace(0.05, 0.95, 19):
-            k = kinks((1 - t) * a + t * b)
+            k = kinks((1 - t) * a + t * b, closed=closed)
             worst = max(worst, float((k if smooth is None else k[smooth]).max()))
     return worst
 
@@ -325,6 +325,58 @@ def test_smooth_joints_stay_smooth_where_the_ratios_can_match():
     assert max_halfway_kink(rev.keys) < 1e-9
     three = correspond([a, b, b + [0.0, 50.0]], basis="bezier", degree=3, closed=True)
     assert max_halfway_kink(three.keys) < 1e-9
+
+
+def test_open_smooth_joints_stay_smooth_where_the_ratios_can_match():
+    # the same arcs, open: 45, 135, 45, 135 degrees against two halves of an ellipse
+    a = arcs([45, 135, 45, 135])
+    a = np.concatenate([a, a[:1]])
+    b = arcs([180, 180]) @ np.diag([1.0, 0.4]) + [300.0, 20.0]
+    b = np.concatenate([b, b[:1]])
+    old = correspond([a, b], basis="bezier", degree=3, closed=False, match_ratios=False)
+    assert max_halfway_kink(old.keys, closed=False) > 2.7  # measured: 2.73 degrees
+    res = correspond([a, b], basis="bezier", degree=3, closed=False)
+    assert_same_drawing(res, [a, b], "bezier", 3, False)
+    assert max_halfway_kink(res.keys, closed=False) < 1e-9
+
+
+def test_rule_4_handles_and_their_derivatives():
+    # the model of the handles (pieces of the key as given) against the refined CVs, and
+    # its derivatives against central differences
+    from inbetween_cli.geom import correspond as mod
+
+    rng = np.random.RandomState(2)
+    for closed in (False, True):
+        for degree in (1, 2, 3):
+            segs = 3
+            n = degree * segs + (0 if closed else 1)
+            original = rng.normal(size=(n, 2))
+            key = mod._start([original], [segs])[0]
+            mod._split_key(degree, closed, key, {0: [0.3], 2: [0.4, 0.7]})
+            moves = mod._Moves.of(degree, closed, key, original)
+            assert moves is not None and len(moves.unknown) == 3
+            h_in, h_out, d_in, d_out = moves.handles(moves.x0, degree)
+            m = key.cvs.shape[0]
+            at = degree * np.arange(len(key.intervals))
+            first = 0 if closed else 1
+            np.testing.assert_allclose(
+                h_out[first:], (key.cvs[(at + 1) % m] - key.cvs[at % m])[first:], atol=1e-9
+            )
+            np.testing.assert_allclose(
+                h_in[first:], (key.cvs[at % m] - key.cvs[(at - 1) % m])[first:], atol=1e-9
+            )
+            eps = 1e-6
+            for c in range(3):
+                dx = np.zeros(3)
+                dx[c] = eps
+                hi_in, hi_out, _, _ = moves.handles(moves.x0 + dx, degree)
+                lo_in, lo_out, _, _ = moves.handles(moves.x0 - dx, degree)
+                np.testing.assert_allclose(
+                    d_in[first:, :, c], ((hi_in - lo_in) / (2 * eps))[first:], atol=1e-6
+                )
+                np.testing.assert_allclose(
+                    d_out[first:, :, c], ((hi_out - lo_out) / (2 * eps))[first:], atol=1e-6
+                )
 
 
 def test_face_head_bends_much_less_between_its_keys():
