@@ -1004,6 +1004,14 @@ def sweep(
     help="Mesh samples per segment in u and v (+1 where open)  [default: 8]",
 )
 @click.option("--frames", "frames", default=None, metavar="A:B", help="Only frames A..B (inclusive).")
+@click.option("--preview", is_flag=True, help="Also draw every frame as a shaded frame_NNNN.png.")
+@click.option(
+    "--view",
+    default="35,25",
+    show_default=True,
+    metavar="AZ,EL",
+    help="The preview's azimuth, elevation (degrees).",
+)
 @click.option("--strict", is_flag=True, help="Exit 1 unless every surface constraint is guaranteed.")
 @click.option("--force", is_flag=True, help="Overwrite existing files in DIR.")
 @click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors.")
@@ -1013,6 +1021,8 @@ def surfaces_command(
     fmt: str,
     samples: int | None,
     frames: str | None,
+    preview: bool,
+    view: str,
     strict: bool,
     force: bool,
     quiet: bool,
@@ -1021,7 +1031,8 @@ def surfaces_command(
 
     Every frame's surfaces go to DIR/frame_NNNN.obj (or .glb, .stl), and
     DIR/surfaces.json holds each surface's area (and enclosed volume) per frame and
-    each surface constraint's criteria and verdict. Exit status 0 when written; 1
+    each surface constraint's criteria and verdict; --preview adds a shaded
+    DIR/frame_NNNN.png per frame. Exit status 0 when written; 1
     when a surface constraint is violated (or, with --strict, not guaranteed); 2
     for invalid input or output that cannot be written (then nothing is written).
     """
@@ -1033,8 +1044,18 @@ def surfaces_command(
 
     first, last = _frames_option(frames)
     try:
+        az, el = (float(v) for v in view.split(","))
+    except ValueError:
+        raise click.BadParameter(
+            f"{view!r}: expected AZ,EL in degrees, e.g. 35,25", param_hint="--view"
+        ) from None
+    if not (abs(az) <= 3600 and -90 < el < 90):
+        raise click.BadParameter(
+            f"{view!r}: the elevation lies strictly between -90 and 90", param_hint="--view"
+        )
+    try:
         loaded = read_scene(scene)
-        result = animated.build(loaded, "." + fmt, samples, first, last)
+        result = animated.build(loaded, "." + fmt, samples, first, last, (az, el) if preview else None)
         existing = sorted(n for n in result.files if os.path.exists(os.path.join(out_dir, n)))
         if existing and not force:
             raise click.UsageError(

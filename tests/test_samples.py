@@ -56,6 +56,7 @@ EXPECTED: dict[str, dict[str, str]] = {
     "lantern-cycle.yaml": {"tassel-on-lantern": "guaranteed"},
     "vase.yaml": {},
     "branch-tube.yaml": {"branch-on-trunk": "guaranteed"},
+    "balloon.yaml": {},
     "coincide.yaml": {"nose-on-snout": "guaranteed"},
 }
 

@@ -9,7 +9,8 @@ bytes and the summary; writing them is the caller's.
 Files
 -----
 ``frame_NNNN.obj`` (or ``.glb``, ``.stl``): every surface at that frame, one object,
-mesh and node per surface, named after it. ``surfaces.json``: per surface its grid,
+mesh and node per surface, named after it. With a preview, ``frame_NNNN.png``: the
+frame's surfaces shaded, in the style's colours. ``surfaces.json``: per surface its grid,
 per frame its area (with the quadrature's error estimate) and, when it encloses one,
 its volume; and every tie's criteria, verdict and largest residual. Floats are
 written with ``repr`` (shortest round-trip), keys in a fixed order: the same scene
@@ -29,6 +30,7 @@ from ..errors import InbetweenError
 from ..scene.load import LoadedScene
 from ..timeline import compile_scene, drawing_times, frame_numbers
 from . import measure, mesh
+from . import preview as shaded
 from .animated import PatchMesh, animate_all, compile_surfaces, default_counts
 from .animated import mesh as sample_mesh
 from .ties import TieResult, check_tie
@@ -106,6 +108,7 @@ def build(
     samples: int | None = None,
     first: int | None = None,
     last: int | None = None,
+    preview: tuple[float, float] | None = None,
 ) -> Result:
     """Meshes, measures and ties of every surface on every output frame.
 
@@ -119,6 +122,10 @@ def build(
         :data:`.animated.PER_SEGMENT`.
     first, last : int, optional
         Narrow the frames (``--frames``).
+    preview : (float, float), optional
+        Azimuth and elevation: also draw every frame as a shaded ``frame_NNNN.png``
+        (:func:`.preview.picture`), all frames in one view fitted to every CV of every
+        selected frame (the surfaces lie in their CVs' convex hull).
 
     Raises
     ------
@@ -151,6 +158,8 @@ def build(
     closed = {n: measure.encloses(r.basis, r.keys) for n, r in rigs.items()}
     volumes = {n: np.zeros(frames.size) for n in rigs if closed[n]}
     colors = {n: _rgba(r.source.style.color) for n, r in rigs.items()}
+    fit = np.concatenate([c.reshape(-1, 3) for c in cvs.values()])
+    pictures: dict[str, bytes] = {}
     for j, number in enumerate(frames.tolist()):
         meshes: list[PatchMesh] = []
         for name, rig in rigs.items():
@@ -161,6 +170,11 @@ def build(
                 volumes[name][j] = abs(measure.signed_volume(rig.basis, grid))
         header = f"# inbetween surfaces: frame {number} (t={times[j]:g}), S(u, v) on a grid, v outer, u inner"
         files[frame_name(number, suffix)] = mesh.encode(meshes, suffix, header)
+        if preview is not None:
+            pictures[frame_name(number, ".png")] = shaded.picture(
+                meshes, azimuth=preview[0], elevation=preview[1], fit=fit
+            )
+    files.update(pictures)
     measures = {n: Measures(areas[n], errors[n], volumes.get(n)) for n in rigs}
     ties = check_ties(loaded, times)
     files[SUMMARY] = summary_bytes(frames, times, measures, ties, grids)

@@ -13,11 +13,12 @@ give the same bytes.
 from __future__ import annotations
 
 import io
+from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import NDArray
 
-from .sweep import Surface
+from .mesh import Surface
 
 Array = NDArray[np.float64]
 
@@ -39,28 +40,34 @@ def camera(azimuth: float, elevation: float) -> tuple[Array, Array, Array]:
 
 
 def picture(
-    surfaces: list[Surface],
+    surfaces: Sequence[Surface],
     width: int = 640,
     height: int = 480,
     azimuth: float = 35.0,
     elevation: float = 25.0,
+    fit: Array | None = None,
 ) -> bytes:
     """PNG bytes of the shaded surfaces.
 
     Parameters
     ----------
-    surfaces : list of Surface
+    surfaces : sequence of Surface
+        A surface with a ``color`` (RGBA bytes; an animated surface's style) is drawn
+        in that colour, the others in :data:`PALETTE` order.
     width, height : int
         Picture size in pixels.
     azimuth, elevation : float
         View direction in degrees (``elevation`` strictly between -90 and 90).
+    fit : ndarray, shape (p, 3), optional
+        Points the view is fitted to (so every frame of an animation has one view);
+        by default the surfaces' vertices.
     """
     from PIL import Image, ImageDraw
 
     right, up, eye = camera(azimuth, elevation)
     light = 0.35 * right + 0.55 * up + eye
     light /= np.linalg.norm(light)
-    pts = np.concatenate([s.vertices for s in surfaces])
+    pts = np.concatenate([s.vertices for s in surfaces]) if fit is None else fit
     screen = np.stack([pts @ right, pts @ up], axis=1)
     lo, hi = screen.min(axis=0), screen.max(axis=0)
     w, h = width * SUPERSAMPLE, height * SUPERSAMPLE
@@ -77,7 +84,8 @@ def picture(
         length = np.linalg.norm(n, axis=1)
         n = n / np.where(length > 0, length, 1.0)[:, None]
         shade = AMBIENT + (1 - AMBIENT) * np.abs(n @ light)
-        base = np.array(PALETTE[k % len(PALETTE)], dtype=np.float64)
+        own = getattr(s, "color", None)
+        base = np.array(PALETTE[k % len(PALETTE)] if own is None else own[:3], dtype=np.float64)
         tris.append(xy[f])
         depth.append((v @ eye)[f].mean(axis=1))
         colours.append(np.clip(np.rint(shade[:, None] * base), 0, 255).astype(np.int64))

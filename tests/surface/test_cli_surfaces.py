@@ -96,3 +96,45 @@ def test_render_notes_the_surfaces_it_does_not_draw(tmp_path: Path) -> None:
     assert r.exit_code == 0, r.stderr
     assert "note: the frames draw the curves only: 1 surface not drawn" in r.stderr
     assert (tmp_path / "frames" / "frame_0000.svg").exists()
+
+
+def test_preview_draws_every_frame_in_one_view(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    r = invoke(
+        "surfaces",
+        patches.pod_scene(tmp_path),
+        "-o",
+        out,
+        "--frames",
+        "0:1",
+        "--preview",
+        "--view",
+        "10,20",
+        "-q",
+    )
+    assert r.exit_code == 0, r.stderr
+    assert sorted(p.name for p in out.iterdir()) == [
+        "frame_0000.obj",
+        "frame_0000.png",
+        "frame_0001.obj",
+        "frame_0001.png",
+        "surfaces.json",
+    ]
+    assert (out / "frame_0000.png").read_bytes()[:4] == b"\x89PNG"
+    bad = invoke(
+        "surfaces", patches.pod_scene(tmp_path), "-o", tmp_path / "x", "--preview", "--view", "10,90"
+    )
+    assert (
+        bad.exit_code == 2 and "strictly between -90 and 90" in bad.stderr and not (tmp_path / "x").exists()
+    )
+
+
+def test_the_view_is_fitted_to_every_selected_frame(tmp_path: Path) -> None:
+    from inbetween_cli.scene.load import read_scene
+    from inbetween_cli.surface import frames
+
+    loaded = read_scene(patches.pod_scene(tmp_path))
+    both = frames.build(loaded, ".obj", 2, 0, 24, preview=(0.0, 0.0))
+    alone = frames.build(loaded, ".obj", 2, 24, 24, preview=(0.0, 0.0))
+    assert both.files["frame_0024.obj"] == alone.files["frame_0024.obj"]
+    assert both.files["frame_0024.png"] != alone.files["frame_0024.png"]  # the frames share one view

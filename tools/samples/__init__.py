@@ -37,6 +37,7 @@ SAMPLES: dict[str, str] = {
     "lantern-cycle.yaml": "lantern_cycle",
     "vase.yaml": "vase",
     "branch-tube.yaml": "branch_tube",
+    "balloon.yaml": "balloon",
     "coincide.yaml": "coincide",
 }
 
