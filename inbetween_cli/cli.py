@@ -116,14 +116,14 @@ def _exit_code(report: Any, strict: bool) -> int:
     s = report.summary
     if s.violated or s.broken_at_keys:
         return EXIT_CONSTRAINT
-    if strict and s.observed:
+    if strict and (s.observed or s.repaired):
         return EXIT_CONSTRAINT
     return EXIT_OK
 
 
 def _table(report: Any) -> list[str]:
     """Compact verdict table: a line per constraint; under a failure, each failing criterion and its fix."""
-    from .report import failures, summary_line, verdict_text, where_text
+    from .report import failures, repair_text, summary_line, verdict_text, where_text
 
     lines = [f"{report.scene}: {summary_line(report.summary)}"]
     width = max((len(c.name) for c in report.constraints), default=0)
@@ -139,6 +139,9 @@ def _table(report: Any) -> list[str]:
             for p in c.parts:
                 if p.verdict == "guaranteed":
                     continue
+                repaired = repair_text(p)
+                if repaired:
+                    lines.append(f"      {p.label}: repair: {repaired}")
                 for name, reason, detail, fix in failures(p):
                     lines.append(f"      {p.label}: {name}: {reason}")
                     if detail:
@@ -195,6 +198,13 @@ _samples_option = click.option(
     help="Extra times measured between consecutive drawings.",
 )
 _strict_option = click.option("--strict", is_flag=True, help="Exit 1 when any constraint is not guaranteed.")
+_repair_option = click.option(
+    "--repair",
+    is_flag=True,
+    help="Move the CVs of every frame where a measured constraint is violated by the least amount "
+    "that brings it within tolerance, keeping the guaranteed ones exact and the keys as drawn (see "
+    "docs/constraints.md, Repair).",
+)
 
 
 def _raster_callback(ctx: click.Context, param: click.Parameter, value: str | None) -> None:
@@ -261,6 +271,7 @@ _raster_option = click.option(
 )
 @_samples_option
 @_strict_option
+@_repair_option
 @_limit_option
 @click.option(
     "-j",
@@ -308,6 +319,7 @@ def render(
     onion: int,
     samples: int,
     strict: bool,
+    repair: bool,
     limit: tuple[str, ...],
     jobs: int | None,
     shard: str | None,
@@ -330,7 +342,7 @@ def render(
     player with onion skin, the overlay and each constraint's residual over time).
 
     Exit status 1 when a constraint is violated or broken at the keys (with --strict,
-    also when one is only observed), 2 for invalid input or output that cannot be
+    also when one is only observed or repaired), 2 for invalid input or output that cannot be
     written. Files in DIR that this tool did not write are never overwritten (unless
     --force) nor deleted.
     """
@@ -358,6 +370,7 @@ def render(
         "shard_text": shard,
         "limits": limits,
         "samples": samples,
+        "repair": repair,
         "overlay": overlay,
         "many": many,
         "options": {"force": force, "resume": resume, "jobs": jobs or default_jobs(), "onion": onion},
@@ -564,7 +577,8 @@ def _prepare_render(path: str, folder: str, settings: dict[str, Any]) -> dict[st
             f"shard {shard} has no frames: there are fewer frames than shards", param_hint="--shard"
         )
     rig = compile_scene(loaded.scene)
-    checked = check(loaded.scene, path, job, settings["samples"], rig)
+    checked = check(loaded.scene, path, job, settings["samples"], rig, repair=settings["repair"])
+    rig = checked.rig or rig  # with --repair, the frames are drawn from the repaired CVs
     options: dict[str, Any] = {
         **settings["options"],
         "overlay": overlay_plan(loaded.scene, checked, job, rig) if settings["overlay"] else None,
@@ -616,6 +630,7 @@ def _json_entry(
 @click.option("--frames", "frames", default=None, metavar="A:B", help="Measure only frames A..B.")
 @_samples_option
 @_strict_option
+@_repair_option
 @click.option(
     "--json",
     "as_json",
@@ -629,6 +644,7 @@ def validate(
     frames: str | None,
     samples: int,
     strict: bool,
+    repair: bool,
     as_json: bool,
     limit: tuple[str, ...],
     quiet: bool,
@@ -636,7 +652,7 @@ def validate(
     """Validate scene files, check their constraints and measure every frame; write nothing.
 
     Exit status 2 when a file is invalid, else 1 when a constraint is violated or
-    broken at the keys (with --strict, also when one is only observed), else 0.
+    broken at the keys (with --strict, also when one is only observed or repaired), else 0.
     """
     import json
 
@@ -665,7 +681,7 @@ def validate(
             click.echo(f"error: {path}: {err}", err=True)
             entries.append(_json_entry(path, message=str(err)))
             continue
-        report = check(loaded.scene, path, job, samples).report
+        report = check(loaded.scene, path, job, samples, repair=repair).report
         status = _exit_code(report, strict)
         code = max(code, status)
         entries.append(_json_entry(path, report=report))

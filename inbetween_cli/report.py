@@ -65,6 +65,19 @@ class BoundReport(_Out):
     t1: float = Field(description="Last time of that range (the scene's last drawing).")
 
 
+class RepairReport(_Out):
+    """What ``--repair`` did for a violated part."""
+
+    max_correction: float = Field(
+        description="Largest move of one CV of the part's curves over the scene's frames, in px."
+    )
+    frame: int = Field(description="The first frame showing that move.")
+    residual_after: float = Field(description="The largest residual on the output frames after repair.")
+    failed: str | None = Field(
+        None, description="Why the part is still violated after repair (null when it is repaired)."
+    )
+
+
 class PartReport(_Out):
     """A primitive part of a constraint."""
 
@@ -92,6 +105,9 @@ class PartReport(_Out):
         None, description="The part's bound over the scene's time range (null in reports without one)."
     )
     series: Series
+    repair: RepairReport | None = Field(
+        None, description="What --repair did, for a part it moved (null without --repair or when not needed)."
+    )
 
 
 class ConstraintReport(_Out):
@@ -121,6 +137,7 @@ class Summary(_Out):
     total: int
     guaranteed: int
     observed: int
+    repaired: int = Field(0, description="Constraints whose violated parts --repair brought within tolerance.")
     violated: int
     broken_at_keys: int = Field(alias="broken-at-keys")
 
@@ -207,6 +224,14 @@ def part_report(p: PartResult) -> PartReport:
             value=clean(p.bound.value), t=p.bound.t, exact=p.bound.exact, t0=p.span[0], t1=p.span[1]
         ),
         series=series,
+        repair=None
+        if p.repair is None
+        else RepairReport(
+            max_correction=clean(p.repair.max_correction),
+            frame=p.repair.frame,
+            residual_after=max(series.residual, default=0.0),
+            failed=p.repair.failed or None,
+        ),
     )
 
 
@@ -244,6 +269,17 @@ def bound_text(p: PartReport) -> str | None:
     return f"residual within {eps} {every}"
 
 
+def repair_text(p: PartReport) -> str | None:
+    """``moved CVs by up to 23.6 px (frame 39); after: 0.005 % of A₀ at most`` (``--repair`` only)."""
+    r = p.repair
+    if r is None:
+        return None
+    moved = f"moved CVs by up to {_g(r.max_correction)} px (frame {r.frame})"
+    if r.failed:
+        return f"{moved}, not enough: {r.failed}"
+    return f"{moved}; after: {_g(r.residual_after)} {p.unit} at most on the frames"
+
+
 def constraint_report(
     base: ConstraintReport | None, parts: list[PartReport], **fields: object
 ) -> ConstraintReport:
@@ -273,6 +309,7 @@ def summarize(verdicts: list[str]) -> Summary:
         total=len(verdicts),
         guaranteed=verdicts.count("guaranteed"),
         observed=verdicts.count("observed"),
+        repaired=verdicts.count("repaired"),
         violated=verdicts.count("violated"),
         broken_at_keys=verdicts.count("broken-at-keys"),
     )
@@ -314,7 +351,8 @@ def to_json(report: Report) -> str:
 def summary_line(s: Summary) -> str:
     """``3 constraints: 1 guaranteed, 1 observed, 1 violated, 0 broken-at-keys``."""
     noun = "constraint" if s.total == 1 else "constraints"
-    return f"{s.total} {noun}: {s.guaranteed} guaranteed, {s.observed} observed, {s.violated} violated, {s.broken_at_keys} broken-at-keys"
+    repaired = f"{s.repaired} repaired, " if s.repaired else ""
+    return f"{s.total} {noun}: {s.guaranteed} guaranteed, {s.observed} observed, {repaired}{s.violated} violated, {s.broken_at_keys} broken-at-keys"
 
 
 def _g(x: float) -> str:
@@ -416,6 +454,9 @@ def to_markdown(report: Report) -> str:
             bounded = bound_text(p)
             if bounded:
                 lines.append(f"  - exact bound: {bounded}")
+            repaired = repair_text(p)
+            if repaired:
+                lines.append(f"  - repair: {repaired}")
             over = frame_ranges(p.series, p.tolerance, p.unit)
             if over:
                 lines.append(f"  - over tolerance: {'; '.join(over)}")
@@ -547,6 +588,14 @@ def merge(reports: list[Report]) -> Report:
                 }
             )
             verdict = decide(merged.criteria, _decided(merged), merged.tolerance)
+            repairs = [q.repair for q in candidates if q.repair is not None]
+            if repairs:  # every shard repaired the whole range: the same moves; the frames' residuals
+                after = max(r.residual_after for r in repairs)
+                failed = next((r.failed for r in repairs if r.failed), None)
+                fix = repairs[0].model_copy(update={"residual_after": after, "failed": failed})
+                merged = merged.model_copy(update={"repair": fix})
+                if failed is None and after <= merged.tolerance and verdict != "broken-at-keys":
+                    verdict = "repaired"
             parts.append(merged.model_copy(update={"verdict": verdict}))
         constraints.append(constraint_report(c, parts))
     return Report(

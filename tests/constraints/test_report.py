@@ -96,6 +96,7 @@ def test_report_json_matches_the_schema(rendered: tuple[Path, Path, Any]) -> Non
         "total": 3,
         "guaranteed": 1,
         "observed": 1,
+        "repaired": 0,
         "violated": 1,
         "broken-at-keys": 0,
     }

@@ -97,6 +97,13 @@ class DerivativePart(PairPart[DerivativeParams]):
         size = np.maximum(np.maximum(np.linalg.norm(ea, axis=1), np.linalg.norm(eb, axis=1)), params.floor)
         return np.linalg.norm(ea - eb, axis=1) / size
 
+    def repair_residual(self, ev: Evaluator, idx: slice | Array, params: DerivativeParams) -> Array:
+        """``(a^(k) − σ M b^(k)) / max(|a^(k)|, |σ M b^(k)|, floor)``; shape (m, dim)."""
+        ea = ev.side(self.a, self.order, idx)
+        eb = params.sigma * mapped(self.matrix, ev.side(self.b, self.order, idx))
+        size = np.maximum(np.maximum(np.linalg.norm(ea, axis=1), np.linalg.norm(eb, axis=1)), params.floor)
+        return (ea - eb) / size[:, None]
+
     def linear(self, ev: Evaluator, params: DerivativeParams) -> Criterion:
         """Always a linear map ``A x = 0`` at fixed parameters."""
         what = "tangent equality" if self.order == 1 else f"equality of derivatives of order {self.order}"

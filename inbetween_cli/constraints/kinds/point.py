@@ -70,11 +70,15 @@ class PointPart(PairPart[NoParams]):
 
     def residual(self, ev: Evaluator, idx: slice | Array, params: NoParams) -> Array:
         """``|a − (M b + τ)|``; shape (m,)."""
+        return np.linalg.norm(self.repair_residual(ev, idx, params), axis=1)
+
+    def repair_residual(self, ev: Evaluator, idx: slice | Array, params: NoParams) -> Array:
+        """``a − (M b + τ)``; shape (m, dim)."""
         ea = ev.side(self.a, 0, idx)
         target = mapped(self.matrix, ev.side(self.b, 0, idx))
         if self.offset is not None:
             target = target + np.array(self.offset)
-        return np.linalg.norm(ea - target, axis=1)
+        return ea - target
 
     def linear(self, ev: Evaluator, params: NoParams) -> Criterion:
         """A linear map ``A x = 0``, or affine with a translation."""
