@@ -282,7 +282,7 @@ def test_loads_without_console_errors_and_shows_frame_0(page):
     assert page.execute_script("return document.querySelectorAll('#stage > svg.frame path').length") == 2
     panels = page.find_elements("css selector", "#constraints .constraint")
     assert [p.get_attribute("class") for p in panels] == ["constraint guaranteed", "constraint violated"]
-    assert "linear: an area is quadratic" in panels[1].text
+    assert "linear: head's area can change between keys" in panels[1].text
     assert len(page.find_elements("css selector", "#constraints svg.chart line.tol")) == 2
 
 
