@@ -195,7 +195,7 @@ def linearity(ev: Evaluator, name: str) -> Criterion:
             False,
             words.not_superposable(name, track.method, error),
             words.fix_nonlinear(track.method),
-            detail=words.not_superposable_detail(error),
+            detail=words.not_superposable_detail(error, track.method),
         )
     cond = trajectory.condition_number(track)
     if cond > MAX_CONDITION:

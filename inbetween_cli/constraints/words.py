@@ -38,6 +38,10 @@ def param_text(at: object) -> str:
 
 #: The citation of docs/theory.md for a constraint that is not a linear map.
 NOT_LINEAR = 'docs/theory.md, "What is not a linear map"'
+#: The citation of docs/theory.md for the four criteria.
+CRITERIA_SECTION = 'docs/theory.md, "The association criteria"'
+#: The citation of docs/theory.md for clamped.
+CLAMPED_SECTION = 'docs/theory.md, "Why `clamped` breaks the guarantee"'
 
 
 def and_list(names: tuple[str, ...] | list[str]) -> str:
@@ -66,8 +70,12 @@ def keys_fail(t: float, residual: float, unit: str, tolerance: float) -> str:
 
 def keys_detail(t: float, residual: float, unit: str, tolerance: float) -> str:
     """Criterion 2's math: the worst key's residual against the tolerance."""
-    op = "≤" if residual <= tolerance else ">"
-    return f"worst key {at_t(t)}: residual {fmt(residual)} {unit} {op} tolerance {fmt(tolerance)} {unit}"
+    if residual <= tolerance:
+        return f"worst key {at_t(t)}: residual {fmt(residual)} {unit} ≤ tolerance {fmt(tolerance)} {unit}"
+    return (
+        f"worst key {at_t(t)}: residual {fmt(residual)} {unit} > tolerance {fmt(tolerance)} {unit}; the "
+        f"theorem needs the constraint at every key ({CRITERIA_SECTION})"
+    )
 
 
 # --- linear (shared parts) ------------------------------------------------------------------
@@ -258,9 +266,10 @@ def not_superposable(name: str, method: str, error: float) -> str:
     )
 
 
-def not_superposable_detail(error: float) -> str:
-    """Criterion 4's math: superposition fails."""
-    return f"superposition on random data fails by {fmt(error)}: the trajectories are not linear in the data (extension C)"
+def not_superposable_detail(error: float, method: str = "") -> str:
+    """Criterion 4's math: superposition fails (``clamped`` cites why)."""
+    cite = CLAMPED_SECTION if method == "clamped" else "extension C"
+    return f"superposition on random data fails by {fmt(error)}: the trajectories are not linear in the data ({cite})"
 
 
 def ill_conditioned(name: str, method: str, cond: float, limit: float) -> str:

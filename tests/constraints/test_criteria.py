@@ -117,7 +117,9 @@ def test_constraint_false_at_one_key_is_broken_at_keys() -> None:
     assert point.verdict == tangent.verdict == "broken-at-keys"
     reason = only_failing(r, "keys")[0]
     assert reason.startswith("fails at the key t=24: off by 3 px, more than the tolerance 0.0008 px"), reason
-    assert details(r, "keys")[0] == "worst key t=24: residual 3 px > tolerance 0.0008 px"
+    assert details(r, "keys")[0].startswith(
+        "worst key t=24: residual 3 px > tolerance 0.0008 px; the theorem"
+    )
     assert point.worst_key_t == 24
     assert point.worst_key_residual == pytest.approx(3.0)
 
