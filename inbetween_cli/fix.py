@@ -344,13 +344,23 @@ class _Text:
         end = self._end((*mapping, last))
         first = self.offset((*mapping, next(iter(data))), key=True)
         line_start = self.lines[_line_of(self.lines, first)]
-        flow = self.json or "{" in self.text[line_start:first] and self.text[first - 1] in "{ ,"
-        if flow and self.text[line_start:first].strip().endswith(("{", "- {", ",")) or self.json:
-            self.edits.append((end, end, f", {self.q(name)}: {self.value(value)}"))
+        prefix = self.text[line_start:first]
+        if self._is_flow(first):
+            if prefix.strip():  # {t: 0, cvs: [...]}: in the line
+                self.edits.append((end, end, f", {self.q(name)}: {self.value(value)}"))
+            else:  # a field a line, as JSON writes them
+                self.edits.append((end, end, f",{self.nl}{prefix}{self.q(name)}: {self.value(value)}"))
         else:
             indent = first - line_start
             eol = self._eol(end)
             self.edits.append((eol, eol, self.nl + " " * indent + f"{name}: {self.value(value)}"))
+
+    def _is_flow(self, first: int) -> bool:
+        """Whether the mapping whose first key is at offset ``first`` is a flow mapping (``{...}``, JSON)."""
+        i = first - 1
+        while i >= 0 and self.text[i] in " \t\r\n":
+            i -= 1
+        return self.json or (i >= 0 and self.text[i] == "{")
 
     def _end(self, path: tuple[Any, ...]) -> int:
         """Offset just past the text of the value at ``path`` (a scalar or a flow collection)."""

@@ -273,14 +273,16 @@ LAYOUTS = {
 }
 
 
-def fixed_text(tmp_path: Path, text: str, name: str = "scene.yaml") -> str:
+def fixed_text(
+    tmp_path: Path, text: str, name: str = "scene.yaml", tension: str = "hand t=8 tension: 0.5 → 0"
+) -> str:
     """``inbetween fix`` on ``text``: exit 0, the fixed scene validates with exit 0; its text, bytes as written."""
-    scene, out = tmp_path / name, tmp_path / ("fixed" + Path(name).suffix)
+    scene, out = tmp_path / name, tmp_path / ("fixed-" + name)
     scene.write_bytes(text.encode())
     code, printed = run("fix", str(scene), "-o", str(out))
     assert code == 0, printed
     assert "hand t=4 key: (none) → inserted with hand's own CVs at t=4" in printed
-    assert "hand t=8 tension: 0.5 → 0" in printed
+    assert tension in printed
     assert run("validate", str(out))[0] == 0
     return out.read_bytes().decode()
 
@@ -389,3 +391,29 @@ def test_fix_edits_the_timing_a_curve_takes(tmp_path: Path) -> None:
         in after
     )
     assert run("validate", str(out))[0] == 0
+
+
+def test_fix_adds_a_field_in_the_layout_of_the_key(tmp_path: Path) -> None:
+    """arm has tension 0.5 at t=8 and hand none: `fix` adds the field to hand's key, as the key writes its fields."""
+    import yaml
+
+    text = HAND_ON_ARM.replace("HAND", LAYOUTS["flow-one-line"].replace(", tension: 0.5}", "}")).replace(
+        "[30, 14]]}\n  hand", "[30, 14]], tension: 0.5}\n  hand"
+    )
+    # a flow mapping in one line: after its last field
+    flow = fixed_text(tmp_path, text, "flow.yaml", tension="hand t=8 tension: 0 → 0.5")
+    assert f"{K8.replace(', tension: 0.5', '')[:-1]}, tension: 0.5}}]" in flow
+    # JSON, a field a line: on a line of its own, after a comma
+    as_json = json.dumps(yaml.safe_load(text), indent=2) + "\n"
+    after = fixed_text(tmp_path, as_json, "scene.json", tension="hand t=8 tension: 0 → 0.5")
+    json.loads(after)
+    hand = after[after.index('"hand"') :]
+    assert '          ],\n          "tension": 0.5\n        }' in hand
+    # a block mapping in a CRLF file: a line of its own, ending in CRLF
+    block = LAYOUTS["block-comments"].replace("\n        tension: 0.5", "")
+    crlf = HAND_ON_ARM.replace("HAND", block).replace(
+        "[30, 14]]}\n  hand", "[30, 14]], tension: 0.5}\n  hand"
+    )
+    after = fixed_text(tmp_path, crlf.replace("\n", "\r\n"), "crlf.yaml", tension="hand t=8 tension: 0 → 0.5")
+    assert "          - [60, 12]\r\n        tension: 0.5\r\n" in after
+    assert after.count("\n") == after.count("\r\n")
