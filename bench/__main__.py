@@ -117,6 +117,45 @@ def side_by_side(a: Callable[[], object], b: Callable[[], object], repeat: int) 
     return min(ta), min(tb)
 
 
+def file_system(path: str) -> str:
+    """The type of the file system ``path`` is on (``/proc/self/mounts``), or ``"unknown"``."""
+    try:
+        with open("/proc/self/mounts", encoding="utf-8") as fh:
+            mounts = [line.split()[1:3] for line in fh]
+    except OSError:
+        return "unknown"
+    path = os.path.realpath(path)
+    found = [(m, t) for m, t in mounts if path == m or path.startswith(m.rstrip("/") + "/")]
+    return max(found, key=lambda mt: len(mt[0]))[1] if found else "unknown"
+
+
+def flushing(scene: Scene, formats: tuple[str, ...], repeat: int) -> dict[str, float]:
+    """Best times of ``pipeline.render`` with the files' fsyncs on a background thread
+    (as rendered), on the critical path (``atomic.Batch`` without threads, as before),
+    and skipped (``INBETWEEN_NO_FSYNC=1``), in turns so all three see the same load."""
+    from inbetween_cli.outfolder import atomic
+
+    once = renderer(scene, formats, 1)
+    threads = atomic.THREADS
+    saved = os.environ.pop("INBETWEEN_NO_FSYNC", None)
+    times: dict[str, list[float]] = {"background": [], "critical path": [], "none": []}
+    try:
+        for _ in range(repeat):
+            for mode, spent in times.items():
+                atomic.THREADS = 0 if mode == "critical path" else threads
+                if mode == "none":
+                    os.environ["INBETWEEN_NO_FSYNC"] = "1"
+                start = time.perf_counter()
+                once()
+                spent.append(time.perf_counter() - start)
+                os.environ.pop("INBETWEEN_NO_FSYNC", None)
+    finally:
+        atomic.THREADS = threads
+        if saved is not None:
+            os.environ["INBETWEEN_NO_FSYNC"] = saved
+    return {mode: min(spent) for mode, spent in times.items()}
+
+
 def pillow_floor(scene: Scene) -> Callable[[], None]:
     """Pillow encoding every frame of the scene at ``compress_level=1``, drawn beforehand."""
     from PIL import Image
@@ -434,6 +473,19 @@ def main(argv: list[str] | None = None) -> int:
                 fps[case.name, label] = n / render_time(scene, formats, 1, repeat)
             rate = fps[case.name, label]
             print(f"  {label:<10} {rate:8.1f} frames/s  ({1000 / rate:6.2f} ms/frame, one process)")
+        if case is film:
+            where = tempfile.gettempdir()
+            print(
+                f"  fsync of the files (folder {where}, {file_system(where)}; tmpfs makes it free: "
+                "set TMPDIR to a folder on a disk), in turns:"
+            )
+            for label, formats in (("SVG only", ("svg",)), ("PNG only", ("png",))):
+                flush = flushing(scene, formats, repeat)
+                shown = ", ".join(f"{mode} {1000 * t / n:.2f}" for mode, t in flush.items())
+                print(
+                    f"    {label:<10} ms/frame, fsync {shown}: "
+                    f"background {flush['critical path'] / flush['background']:.2f}× faster"
+                )
         parts = split(scene, repeat)
         print("  split of a frame's time (each function timed alone on the same frames):")
         for name, seconds in parts.items():

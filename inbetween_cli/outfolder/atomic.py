@@ -126,13 +126,15 @@ def write_atomic(path: str, data: bytes, *, sync: bool = True) -> None:
 
 #: Files a :class:`Batch` holds at most while they wait for the disk.
 DEPTH = 4
+#: Background threads of a :class:`Batch` (0: write in the caller's thread, as before it).
+THREADS = 1
 
 
 class Batch:
     """Files written like :func:`write_atomic`, one after another, on a background thread.
 
     Use as a context manager around a batch of files (the frames of a block). Each
-    :meth:`write` hands the bytes to one background thread, which writes the
+    :meth:`write` hands the bytes to a background thread, which writes the
     temporary, flushes it to the disk, renames it over the target and takes its
     SHA-256, in the order given, while the caller makes the next file: the flush,
     disk time, overlaps the drawing and encoding of the next frame. At most ``depth``
@@ -143,34 +145,41 @@ class Batch:
 
     :attr:`done` lists ``(path, sha256)`` of the files complete, in the order given,
     once the block is left: their bytes and their renames are then on the disk. It is
-    always a prefix of the files given: after a write fails, the ones after it are
-    not written. When the caller's code raises (an interrupt, an error making a
-    file), the writes not started are dropped, the one under way finishes, and the
-    folders of the files done are flushed before the exception goes on: no write
-    outlives the block (the folder's lock is still held), and the files done are
-    whole and durable.
+    a prefix of the files given: after a write fails, the ones after it are not
+    written. When the caller's code raises (an interrupt, an error making a file),
+    the writes not started are dropped, the one under way finishes, and the folders
+    of the files done are flushed before the exception goes on: no write outlives
+    the block (the folder's lock is still held), and the files done are whole and
+    durable.
 
     Parameters
     ----------
     depth : int
         Files waiting at most (written or being written).
+    threads : int, optional
+        Background threads (default :data:`THREADS`); 0 writes each file in
+        :meth:`write` itself, flushes on the caller's time (for comparison).
     """
 
-    def __init__(self, depth: int = DEPTH) -> None:
+    def __init__(self, depth: int = DEPTH, threads: int | None = None) -> None:
         self.depth = max(1, depth)
+        self.threads = THREADS if threads is None else max(0, threads)
         self.done: list[tuple[str, str]] = []
         self._pending: deque[Future[tuple[str, str] | None]] = deque()
         self._failed = threading.Event()
         self._pool: ThreadPoolExecutor | None = None
+        self._open = False
 
     def __enter__(self) -> Batch:
-        from concurrent.futures import ThreadPoolExecutor  # only renders need it
+        if self.threads:
+            from concurrent.futures import ThreadPoolExecutor  # only renders need it
 
-        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="inbetween-write")
+            self._pool = ThreadPoolExecutor(max_workers=self.threads, thread_name_prefix="inbetween-write")
+        self._open = True
         return self
 
     def _write(self, path: str, data: bytes) -> tuple[str, str] | None:
-        """On the background thread: one file, unless one before it failed."""
+        """One file (on the background thread), unless one before it failed."""
         if self._failed.is_set():
             return None
         try:
@@ -193,10 +202,15 @@ class Batch:
         Raises
         ------
         RenderError
-            An earlier write of the batch failed (disk full, no permission).
+            This write (without threads) or an earlier one failed (disk full, no permission).
         """
-        if self._pool is None:
+        if not self._open:
             raise RuntimeError("Batch.write outside its with block")
+        if self._pool is None:
+            made = self._write(path, data)
+            if made is not None:
+                self.done.append(made)
+            return
         self._collect(wait=False)
         while len(self._pending) >= self.depth:
             made = self._pending.popleft().result()
@@ -205,14 +219,14 @@ class Batch:
         self._pending.append(self._pool.submit(self._write, path, data))
 
     def __exit__(self, kind: type[BaseException] | None, *exc: object) -> None:
-        pool, self._pool = self._pool, None
+        pool, self._pool, self._open = self._pool, None, False
         try:
             if kind is None:
                 self._collect(wait=True)
         finally:
+            if kind is not None:
+                self._failed.set()  # the writes not started are skipped
             if pool is not None:
-                if kind is not None or self._failed.is_set():
-                    self._failed.set()  # the writes not started are skipped
                 pool.shutdown(wait=True, cancel_futures=True)
             for future in self._pending:  # after an error: keep what finished, raise nothing new
                 if future.done() and not future.cancelled() and future.exception() is None:

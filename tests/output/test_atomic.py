@@ -139,12 +139,14 @@ def test_no_fsync_for_scratch_output(
 # --- Batch: the writes of a block on a background thread ---------------------------------
 
 
+@pytest.mark.parametrize("threads", [1, 0])
 def test_a_batch_writes_in_order_flushes_each_file_before_its_rename_and_the_folder_once(
-    tmp_path: Path, recording: _Recording
+    tmp_path: Path, recording: _Recording, threads: int
 ) -> None:
+    """The same with no background thread (``threads=0``, what ``make bench`` compares with)."""
     (tmp_path / "sub").mkdir()
     paths = [str(tmp_path / f"frame_{i:04d}.svg") for i in range(5)] + [str(tmp_path / "sub" / "a.svg")]
-    with atomic.Batch(depth=2) as batch:
+    with atomic.Batch(depth=2, threads=threads) as batch:
         for i, path in enumerate(paths):
             batch.write(path, f"<svg>{i}</svg>".encode())
     assert [p for p, _ in batch.done] == paths
