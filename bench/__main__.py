@@ -33,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from bench import scenes as many_scenes
 from bench.stress import stress_scene
 from inbetween_cli import pipeline
 from inbetween_cli.outfolder.atomic import write_atomic
@@ -536,6 +537,7 @@ def main(argv: list[str] | None = None) -> int:
         f"== the {count} samples (SVG), in turns: one command {together:.2f} s, {count} commands {each:.2f} s"
     )
     print(f"  one command for all: {each / together:.2f}× faster\n")
+    many_scenes.report(repeat)  # --jobs 2: one command against one per scene; one pool against a pool per scene
     film_frames = list(FrameBuilder(film_scene, compile_scene(film_scene)).frames(*_film_job(film_scene)))
     print("== rasterisers on the film case (png.raster alone, one thread, in turns)")
     from inbetween_cli.render import raster
