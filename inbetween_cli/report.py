@@ -137,7 +137,9 @@ class Summary(_Out):
     total: int
     guaranteed: int
     observed: int
-    repaired: int = Field(0, description="Constraints whose violated parts --repair brought within tolerance.")
+    repaired: int = Field(
+        0, description="Constraints whose violated parts --repair brought within tolerance."
+    )
     violated: int
     broken_at_keys: int = Field(alias="broken-at-keys")
 
