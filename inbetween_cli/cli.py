@@ -553,12 +553,6 @@ def _prepare_render(path: str, folder: str, settings: dict[str, Any]) -> dict[st
     loaded = read_scene(path, limits=settings["limits"])
     where = f"{path}: " if settings["many"] else ""
     span = _frame_span(loaded.scene, settings["first"], settings["last"], frames, "rendering", where)
-    if loaded.scene.surfaces:  # 2D frames draw curves; surfaces are meshes (inbetween surfaces)
-        click.echo(
-            f"note: {where}the frames draw the curves only: {_count(len(loaded.scene.surfaces), 'surface')} "
-            "not drawn (write their meshes per frame with `inbetween surfaces`)",
-            err=True,
-        )
     if span is None:
         lo, hi = loaded.scene.timing.frames
         raise click.BadParameter(
@@ -579,6 +573,9 @@ def _prepare_render(path: str, folder: str, settings: dict[str, Any]) -> dict[st
     rig = compile_scene(loaded.scene)
     checked = check(loaded.scene, path, job, settings["samples"], rig, repair=settings["repair"])
     rig = checked.rig or rig  # with --repair, the frames are drawn from the repaired CVs
+    from .surface.wire import with_wireframes
+
+    drawn, rig = with_wireframes(loaded.scene, rig)  # a surface is drawn as its iso-lines
     options: dict[str, Any] = {
         **settings["options"],
         "overlay": overlay_plan(loaded.scene, checked, job, rig) if settings["overlay"] else None,
@@ -590,7 +587,7 @@ def _prepare_render(path: str, folder: str, settings: dict[str, Any]) -> dict[st
     return {
         "path": path,
         "folder": folder,
-        "scene": loaded.scene,
+        "scene": drawn,
         "job": job,
         "checked": checked,
         "options": options,
@@ -879,7 +876,10 @@ def sheet(
             annotate = mark
             verdicts = "; ".join(f"{c.name} {c.verdict}" for c in checked.report.constraints)
             title += f"; {verdicts}" if verdicts else ""
-        cells = contact.cells(s, rig, job.frames, job.times, onion, annotate=annotate)
+        from .surface.wire import with_wireframes
+
+        drawn, rig = with_wireframes(s, rig)  # a surface is drawn as its iso-lines
+        cells = contact.cells(drawn, rig, job.frames, job.times, onion, annotate=annotate)
         write_atomic(out_file, contact.encode_png(contact.contact_sheet(cells, grid, title)))
     except InbetweenError as err:
         _fail(err)

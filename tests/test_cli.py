@@ -24,6 +24,8 @@ from inbetween_cli.cli import main
 from inbetween_cli.pipeline import frame_name
 from inbetween_cli.scene.load import read_scene
 from inbetween_cli.scene.source import parse
+from inbetween_cli.surface.wire import with_wireframes
+from inbetween_cli.timeline import compile_scene
 from tests.conftest import TWO_CURVES, invoke
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -87,7 +89,9 @@ def test_there_are_samples() -> None:
 def test_sample_renders_and_parses(sample: Path, tmp_path: Path) -> None:
     scene = read_scene(sample).scene
     lo, hi = scene.timing.frames
-    curves, w, h = list(scene.curves), scene.canvas.width, scene.canvas.height
+    # a scene's surfaces are drawn as their iso-lines, curves named SURFACE.u.I, SURFACE.v.J
+    drawn = with_wireframes(scene, compile_scene(scene))[0]
+    curves, w, h = list(drawn.curves), scene.canvas.width, scene.canvas.height
     out = tmp_path / "out"
     result = invoke(sample, "-o", out, "-q")
     assert result.exit_code in (0, 1), result.stderr  # 1: a sample may show a violation on purpose

@@ -572,10 +572,22 @@ class PatchKey(Model):
 
 
 class PatchStyle(Model):
-    """How a surface's mesh looks."""
+    """How a surface looks: its mesh's colour, and the wireframe of iso-lines the 2D frames draw."""
 
     color: str | None = Field(
-        "#8899aa", description="Base colour of the mesh's material in glTF (.glb), or none for the viewer's default."
+        "#8899aa",
+        description="Base colour of the mesh's material in glTF (.glb) and of the wireframe in the 2D frames, "
+        "or none (no material, no wireframe).",
+    )
+    width: Annotated[float, Field(strict=True, ge=0, allow_inf_nan=False)] = Field(
+        1.0, description="Stroke width of the wireframe's iso-lines in scene units."
+    )
+    wireframe: tuple[
+        Annotated[int, Field(strict=True, ge=0, le=64)], Annotated[int, Field(strict=True, ge=0, le=64)]
+    ] = Field(
+        (1, 1),
+        description="Iso-lines per segment drawn in u and in v in the 2D frames: [1, 1] at every joint, "
+        "[0, 0] none.",
     )
 
     _colors = field_validator("color", mode="before")(_color)

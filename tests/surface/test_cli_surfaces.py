@@ -91,11 +91,14 @@ def test_a_scene_without_surfaces_says_so(tmp_path: Path) -> None:
     assert not (tmp_path / "out").exists()
 
 
-def test_render_notes_the_surfaces_it_does_not_draw(tmp_path: Path) -> None:
-    r = invoke(patches.pod_scene(tmp_path), "-o", tmp_path / "frames", "--frames", "0", "--format", "svg")
+def test_render_draws_the_surfaces_as_iso_lines(tmp_path: Path) -> None:
+    r = invoke(patches.pod_scene(tmp_path), "-o", tmp_path / "frames", "--frames", "12", "--format", "svg")
     assert r.exit_code == 0, r.stderr
-    assert "note: the frames draw the curves only: 1 surface not drawn" in r.stderr
-    assert (tmp_path / "frames" / "frame_0000.svg").exists()
+    svg = (tmp_path / "frames" / "frame_0012.svg").read_text()
+    # the pod: 1 segment along u (iso-lines u = 0, 1), 4 closed along v (v = 0 .. 3)
+    ids = ["pod.u.0", "pod.u.1", "pod.v.0", "pod.v.1", "pod.v.2", "pod.v.3"]
+    assert all(f'id="{i}"' in svg for i in ids)
+    assert 'id="pod.u.2"' not in svg and 'id="pod.v.4"' not in svg
 
 
 def test_preview_draws_every_frame_in_one_view(tmp_path: Path) -> None:
@@ -138,3 +141,15 @@ def test_the_view_is_fitted_to_every_selected_frame(tmp_path: Path) -> None:
     alone = frames.build(loaded, ".obj", 2, 24, 24, preview=(0.0, 0.0))
     assert both.files["frame_0024.obj"] == alone.files["frame_0024.obj"]
     assert both.files["frame_0024.png"] != alone.files["frame_0024.png"]  # the frames share one view
+
+
+def test_the_sheet_draws_the_wireframe_too(tmp_path: Path) -> None:
+    scene = patches.pod_scene(tmp_path)
+    text = scene.read_text().replace(
+        "    closed: [false, true]\n", "    closed: [false, true]\n    style: {wireframe: [0, 0]}\n"
+    )
+    bare = tmp_path / "bare.yaml"
+    bare.write_text(text)
+    for path, png in ((scene, "a.png"), (bare, "b.png")):
+        assert invoke("sheet", path, "-o", tmp_path / png, "--every", "12", "-q").exit_code == 0
+    assert (tmp_path / "a.png").read_bytes() != (tmp_path / "b.png").read_bytes()

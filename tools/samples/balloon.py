@@ -10,7 +10,9 @@ not linear maps), and three ties. The `string` starts at the knot (a point of th
 surface at (u, v) = (0, 0)) and the `equator` ribbon is the iso-line u = 1, both on
 the balloon's timing: guaranteed. The `band` is the iso-line u = 0.5 in every key
 but interpolated linearly: it holds at the keys and leaves the surface between them
-(violated). The 2D frames draw the three curves only.
+(violated). The 2D frames draw the curves and the balloon's wireframe of iso-lines
+(style.wireframe: 3 per segment along u, 2 along v) projected onto x-y: upside down,
+as y is up here.
 
 No constraints between curves.
 """
@@ -82,7 +84,7 @@ def text() -> str:
         "surfaces:",
         "  balloon:",
         "    closed: [false, true]",
-        '    style: {color: "#e74c3c"}',
+        '    style: {color: "#e74c3c", width: 0.75, wireframe: [3, 2]}',
         "    keys:",
     ]
     for t, g in grids.items():
