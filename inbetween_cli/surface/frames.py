@@ -12,7 +12,9 @@ Files
 mesh and node per surface, named after it. With a preview, ``frame_NNNN.png``: the
 frame's surfaces shaded, in the style's colours. ``surfaces.json``: per surface its grid,
 per frame its area (with the quadrature's error estimate) and, when it encloses one,
-its volume; and every tie's criteria, verdict and largest residual. Floats are
+its volume, with the volume's exact least and largest value over the frames' span
+(between frames too, ``volume_range``); and every tie's criteria, verdict and
+largest residual. Floats are
 written with ``repr`` (shortest round-trip), keys in a fixed order: the same scene
 gives the same bytes.
 """
@@ -58,11 +60,15 @@ class Measures:
     area, area_error : ndarray, shape (m,)
     volume : ndarray, shape (m,), or None
         When the surface encloses a volume (:func:`.measure.encloses`).
+    volume_range : (float, float, float, float), or None
+        Least volume and its time, largest and its time, exact over the span of the
+        frames' times, between frames too (:func:`.measure.volume_range`).
     """
 
     area: Array
     area_error: Array
     volume: Array | None
+    volume_range: tuple[float, float, float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -175,7 +181,12 @@ def build(
                 meshes, azimuth=preview[0], elevation=preview[1], fit=fit
             )
     files.update(pictures)
-    measures = {n: Measures(areas[n], errors[n], volumes.get(n)) for n in rigs}
+    ranges = {
+        n: measure.volume_range(r.basis, r.track, r.keys, float(times[0]), float(times[-1]), times)
+        for n, r in rigs.items()
+        if closed[n]
+    }
+    measures = {n: Measures(areas[n], errors[n], volumes.get(n), ranges.get(n)) for n in rigs}
     ties = check_ties(loaded, times)
     files[SUMMARY] = summary_bytes(frames, times, measures, ties, grids)
     return Result(frames, files, measures, ties, grids)
@@ -204,9 +215,14 @@ def summary_bytes(
             if m.volume is not None:
                 row["volume"] = float(m.volume[j])
             rows.append(row)
+        exact = None
+        if m.volume_range is not None:
+            low, low_t, high, high_t = m.volume_range
+            exact = {"min": low, "min_t": low_t, "max": high, "max_t": high_t}
         surfaces[name] = {
             "grid": list(grids[name]),
             "encloses_volume": m.volume is not None,
+            "volume_range": exact,
             "measured": "area and volume are not linear maps of the CVs: measured on every frame, never guaranteed",
             "frames": rows,
         }

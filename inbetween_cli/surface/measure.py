@@ -29,6 +29,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from ..geom import polymax, polytime, trajectory
+from ..geom.trajectory import Track
 from .patch import PatchBasis
 
 Array = NDArray[np.float64]
@@ -102,3 +104,77 @@ def encloses(basis: PatchBasis, keys: Array) -> bool:
     ends = (keys[:, [0, -1], :, :], keys[:, :, [0, -1], :].transpose(0, 2, 1, 3))[0 if cv else 1]
     spread = np.max(np.abs(ends - ends[:, :, :1, :]))
     return bool(spread <= POLE_EPS * scale)
+
+
+def key_breaks(track: Track, lo: float, hi: float) -> Array:
+    """The track's key times in ``[lo, hi]``, every cycle's on a cyclic track."""
+    times = np.asarray(track.times, dtype=np.float64)
+    if not track.cyclic:
+        return times
+    assert track.period is not None
+    first = np.floor((lo - times[0]) / track.period) - 1
+    last = np.ceil((hi - times[0]) / track.period) + 1
+    shifts = np.arange(first, last + 1) * track.period
+    return np.unique((times[None, :] + shifts[:, None]).ravel())
+
+
+def volume_range(
+    basis: PatchBasis, track: Track, keys: Array, lo: float, hi: float, also: Array | None = None
+) -> tuple[float, float, float, float] | None:
+    """Exact least and largest enclosed volume over the times ``[lo, hi]``, between frames too.
+
+    With a linear method every CV is, between two key times, a polynomial in time of
+    degree ``d`` (:func:`~inbetween_cli.geom.polytime.degree`: 1, 3, or 9 with ease),
+    and the signed volume, cubic in the CVs, one of degree ``3 d``: fitted exactly at
+    Chebyshev points (:func:`~inbetween_cli.geom.polytime.fit`, checked at more times)
+    on each key interval and maximised and minimised exactly
+    (:mod:`~inbetween_cli.geom.polymax`: the ends and the real roots of the derivative).
+
+    Parameters
+    ----------
+    keys : ndarray, shape (K, R, C, 3)
+    lo, hi : float
+        ``lo <= hi``.
+    also : ndarray, shape (m,), optional
+        Times in ``[lo, hi]`` that are candidates too (the frames: an extremum found a
+        rounding error away from a frame is then never below that frame's volume).
+
+    Returns
+    -------
+    (least, at, largest, at) of the volume's magnitude, or None
+        ``None`` for a nonlinear method (``clamped``), a fit that fails, or a surface
+        that turns inside out (the signed volume changes sign).
+    """
+    if not track.linear:
+        return None
+    k = keys.shape[0]
+    flat = keys.reshape(k, -1)
+
+    def signed(t: Array) -> Array:
+        grids = trajectory.interpolate(track, flat, np.asarray(t, dtype=np.float64)).reshape(
+            -1, *keys.shape[1:]
+        )
+        return np.array([signed_volume(basis, g) for g in grids])
+
+    if not hi > lo:
+        v = float(signed(np.array([lo]))[0])
+        return abs(v), lo, abs(v), lo
+    scale = float(np.max(np.abs(keys))) ** 3
+    best_lo, best_hi = (np.inf, lo), (-np.inf, lo)
+    try:
+        for a, b in polytime.pieces(key_breaks(track, lo, hi), lo, hi):
+            p = polytime.fit(signed, a, b, 3 * polytime.degree(track, a, b), scale=scale).scalar()
+            low, high = polymax.minimize(p, (a, b)), polymax.maximize(p, (a, b))
+            best_lo = min(best_lo, low)
+            best_hi = max(best_hi, high)
+    except polytime.PolyFitError:
+        return None
+    candidates = np.array([best_lo[1], best_hi[1]] + ([] if also is None else list(also)), dtype=np.float64)
+    values = signed(candidates)  # the values reached, evaluated
+    smin, tmin = float(values.min()), float(candidates[int(np.argmin(values))])
+    smax, tmax = float(values.max()), float(candidates[int(np.argmax(values))])
+    if smin >= 0:
+        return smin, tmin, smax, tmax
+    if smax <= 0:
+        return -smax, tmax, -smin, tmin
+    return None  # the surface turns inside out: its volume passes through zero

@@ -13,6 +13,7 @@ import pytest
 from inbetween_cli.errors import SceneError
 from inbetween_cli.geom import trajectory
 from inbetween_cli.geom.basis import CurveBasis
+from inbetween_cli.geom.trajectory import Track
 from inbetween_cli.scene.load import read_scene
 from inbetween_cli.surface import frames, measure
 from inbetween_cli.surface.animated import animate_all, compile_surfaces, mesh, patch_faces
@@ -218,10 +219,48 @@ def test_the_pod_volume_matches_a_fine_mesh_and_is_reported_per_frame(tmp_path: 
     assert summary["encloses_volume"] and summary["frames"][0]["volume"] == exact
     assert [row["frame"] for row in summary["frames"]] == list(range(25))
     assert "not linear maps" in summary["measured"]
+    exact = summary["volume_range"]
+    assert exact["max"] >= max(row["volume"] for row in summary["frames"]) and 0 <= exact["max_t"] <= 24
 
 
 def test_an_open_sheet_reports_no_volume(tmp_path: Path) -> None:
     loaded = read_scene(patches.surface_scene(tmp_path, one_surface(SQUARE)))
     result = frames.build(loaded, ".obj")
-    assert result.measures["sheet"].volume is None
+    assert result.measures["sheet"].volume is None and result.measures["sheet"].volume_range is None
     assert result.measures["sheet"].area == pytest.approx(np.ones(25))
+
+
+@pytest.mark.parametrize(
+    "track",
+    [
+        Track((0.0, 12.5, 24.0)),
+        Track((0.0, 12.5, 24.0), "natural"),
+        Track((0.0, 12.5, 24.0), ease_in=(0.0, 0.7, 0.0), ease_out=(0.0, 0.3, 0.0)),
+        Track((0.0, 12.5, 30.0), ends="cyclic", period=40.0),
+    ],
+    ids=["tcb", "natural", "eased", "cyclic"],
+)
+def test_the_volume_range_is_exact_between_frames(track: Track) -> None:
+    keys = np.array([patches.pod_grid(30, 30), patches.pod_grid(50, 45, (3, 1, 2)), patches.pod_grid(35, 20)])
+    basis = compile_surfaces_basis()
+    low, low_t, high, high_t = measure.volume_range(basis, track, keys, 0.0, 36.0)
+    dense = np.linspace(0.0, 36.0, 3601)
+    flat = trajectory.interpolate(track, keys.reshape(3, -1), dense).reshape(-1, 4, 12, 3)
+    sampled = np.array([abs(measure.signed_volume(basis, g)) for g in flat])
+    assert sampled.max() <= high * (1 + 1e-12) and high - sampled.max() < 1e-5 * high
+    assert sampled.min() >= low * (1 - 1e-12) and sampled.min() - low < 1e-5 * low
+    at = trajectory.interpolate(track, keys.reshape(3, -1), np.array([high_t, low_t])).reshape(-1, 4, 12, 3)
+    assert abs(measure.signed_volume(basis, at[0])) == pytest.approx(high, rel=1e-12)
+    assert abs(measure.signed_volume(basis, at[1])) == pytest.approx(low, rel=1e-12)
+    frames_only = sampled[::100]  # the whole frames 0..36
+    assert high > frames_only.max() or high_t in np.arange(37.0)
+
+
+def test_a_clamped_track_has_no_exact_volume_range() -> None:
+    keys = np.array([patches.pod_grid(30, 30), patches.pod_grid(50, 45)])
+    assert measure.volume_range(compile_surfaces_basis(), Track((0.0, 24.0), "clamped"), keys, 0, 24) is None
+
+
+def compile_surfaces_basis() -> PatchBasis:
+    """The pod's basis: cubic Bézier along u (4 rows), closed cubic Bézier along v (12)."""
+    return PatchBasis(CurveBasis("bezier", 3, 4), CurveBasis("bezier", 3, 12, closed=True))
