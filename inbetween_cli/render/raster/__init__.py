@@ -9,9 +9,11 @@ primitives, so every backend draws the same geometry.
 Backends in order of preference (:data:`NAMES`): ``aggdraw`` (a dependency) and
 ``blend2d`` (the ``blend2d-python`` package, optional: ``pip install 'inbetween[fast]'``).
 The one used is the one named by :func:`select` (``--raster NAME``), else the first
-present. aggdraw stays first until ``make bench`` on a free machine shows blend2d faster
-(on a loaded machine the two measured the same), so a render's bytes do not depend on
-whether an optional package happens to be installed.
+present. aggdraw stays first until ``make bench`` on a free machine shows blend2d clearly
+faster (on a loaded machine blend2d drew the film case 1.2–1.35× faster alone and 1.05×
+through a whole PNG render), and so that a render's bytes do not depend on whether an
+optional package happens to be installed. The backend is one of a raster file's inputs
+for ``--resume`` (``pipeline.render``).
 :func:`select` also sets ``INBETWEEN_RASTER`` in the environment, so worker processes,
 however started, draw with the same backend.
 """

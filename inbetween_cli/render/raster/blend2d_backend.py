@@ -1,7 +1,7 @@
 """Blend2D through the ``blend2d-python`` package (optional: ``inbetween[fast]``).
 
-About three times faster than AGG on the film case (``make bench``) for the same
-picture: Blend2D's analytic anti-aliasing, nonzero fills, butt caps and miter joins of
+Faster than AGG at drawing the film case (about 3× measured once on a single frame;
+1.2–1.35× in turns on a loaded machine, ``make bench``) for the same picture: Blend2D's analytic anti-aliasing, nonzero fills, butt caps and miter joins of
 limit 4 clipped at the limit, as AGG's. The image is premultiplied ``PRGB32``; the
 binding hands its pixels over as an RGBA copy, which is un-premultiplied for an RGBA
 frame and loses its alpha for an RGB one. One thread (the binding offers no other):
