@@ -130,31 +130,56 @@ def file_system(path: str) -> str:
     return max(found, key=lambda mt: len(mt[0]))[1] if found else "unknown"
 
 
-def flushing(scene: Scene, formats: tuple[str, ...], repeat: int) -> dict[str, float]:
+def flushing(scene: Scene, formats: tuple[str, ...], repeat: int) -> dict[str, tuple[float, float]]:
     """Best times of ``pipeline.render`` with the files' fsyncs on a background thread
     (as rendered), on the critical path (``atomic.Batch`` without threads, as before),
-    and skipped (``INBETWEEN_NO_FSYNC=1``), in turns so all three see the same load."""
+    and skipped (``INBETWEEN_NO_FSYNC=1``), in turns so all three see the same load:
+    ``(wall time, median time the render spent in its writes)`` of each, in seconds.
+
+    The time in writes (handing files over, waiting for them at the end of a block)
+    is what the background thread takes off the frame's time; it is the steadier
+    figure on a loaded machine, where the thread waits for a core like the render."""
     from inbetween_cli.outfolder import atomic
 
+    spent_writing = [0.0]
+
+    class Timed(atomic.Batch):
+        def write(self, path: str, data: bytes) -> None:
+            start = time.perf_counter()
+            super().write(path, data)
+            spent_writing[0] += time.perf_counter() - start
+
+        def __exit__(self, *exc: Any) -> None:
+            start = time.perf_counter()
+            try:
+                super().__exit__(*exc)
+            finally:
+                spent_writing[0] += time.perf_counter() - start
+
     once = renderer(scene, formats, 1)
-    threads = atomic.THREADS
+    threads, batch = atomic.THREADS, pipeline.Batch
     saved = os.environ.pop("INBETWEEN_NO_FSYNC", None)
-    times: dict[str, list[float]] = {"background": [], "critical path": [], "none": []}
+    times: dict[str, list[tuple[float, float]]] = {"background": [], "critical path": [], "none": []}
+    pipeline.Batch = Timed  # type: ignore[misc]
     try:
         for _ in range(repeat):
             for mode, spent in times.items():
                 atomic.THREADS = 0 if mode == "critical path" else threads
                 if mode == "none":
                     os.environ["INBETWEEN_NO_FSYNC"] = "1"
+                spent_writing[0] = 0.0
                 start = time.perf_counter()
                 once()
-                spent.append(time.perf_counter() - start)
+                spent.append((time.perf_counter() - start, spent_writing[0]))
                 os.environ.pop("INBETWEEN_NO_FSYNC", None)
     finally:
-        atomic.THREADS = threads
+        atomic.THREADS, pipeline.Batch = threads, batch  # type: ignore[misc]
         if saved is not None:
             os.environ["INBETWEEN_NO_FSYNC"] = saved
-    return {mode: min(spent) for mode, spent in times.items()}
+    return {
+        mode: (min(w for w, _ in spent), sorted(t for _, t in spent)[len(spent) // 2])
+        for mode, spent in times.items()
+    }
 
 
 def pillow_floor(scene: Scene) -> Callable[[], None]:
@@ -482,11 +507,13 @@ def main(argv: list[str] | None = None) -> int:
             )
             for label, formats in (("SVG only", ("svg",)), ("PNG only", ("png",))):
                 flush = flushing(scene, formats, repeat)
-                shown = ", ".join(f"{mode} {1000 * t / n:.2f}" for mode, t in flush.items())
+                shown = ", ".join(f"{mode} {1000 * w / n:.2f}" for mode, (w, _) in flush.items())
                 print(
                     f"    {label:<10} ms/frame, fsync {shown}: "
-                    f"background {flush['critical path'] / flush['background']:.2f}× faster"
+                    f"background {flush['critical path'][0] / flush['background'][0]:.2f}× faster"
                 )
+                waits = ", ".join(f"{mode} {1000 * t / n:.2f}" for mode, (_, t) in flush.items())
+                print(f"    {'':<10} of which writing (the render's own time in writes), ms/frame: {waits}")
         parts = split(scene, repeat)
         print("  split of a frame's time (each function timed alone on the same frames):")
         for name, seconds in parts.items():
