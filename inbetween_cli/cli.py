@@ -802,6 +802,7 @@ def snap(scene: str, out_file: str | None, in_place: bool, force: bool, quiet: b
     help="Draw the review overlay in each cell: ticks and crosses, gaps in px, angles, area in % of A0, a legend.",
 )
 @_samples_option
+@_repair_option
 @_limit_option
 @click.option("--force", is_flag=True, help="Overwrite an existing output file.")
 @click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors.")
@@ -816,6 +817,7 @@ def sheet(
     onion: int,
     overlay: bool,
     samples: int,
+    repair: bool,
     limit: tuple[str, ...],
     force: bool,
     quiet: bool,
@@ -824,9 +826,10 @@ def sheet(
 
     Each cell is labelled with its frame number, and a "key" badge marks a frame whose
     drawing time is a key time of some curve. With --overlay the title names each
-    constraint's verdict. Exit status 0 when the sheet is written (a violated
-    constraint does not change it), 2 for invalid input or output that cannot be
-    written. An existing file is never overwritten without --force.
+    constraint's verdict. With --repair the cells are drawn from the repaired CVs, as a
+    render with --repair draws its frames. Exit status 0 when the sheet is written (a
+    violated constraint does not change it), 2 for invalid input or output that cannot
+    be written. An existing file is never overwritten without --force.
     """
     import os
 
@@ -863,10 +866,13 @@ def sheet(
         title = f"{os.path.basename(scene)}: frames {span[0]}-{span[1]}"
         title += f", every {every}" if every > 1 else ""
         title += f", onion skin {onion} (before red, after blue)" if onion else ""
+        title += ", repaired" if repair else ""
         rig = compile_scene(s)
         annotate: Any = None
+        if overlay or repair:
+            checked = check(s, scene, job, samples, rig, repair=repair)
+            rig = checked.rig or rig  # with --repair, the cells are drawn from the repaired CVs
         if overlay:
-            checked = check(s, scene, job, samples, rig)
             review = overlay_plan(s, checked, job, rig)
             times = job.times
 

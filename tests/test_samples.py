@@ -58,6 +58,23 @@ EXPECTED: dict[str, dict[str, str]] = {
     "branch-tube.yaml": {"branch-on-trunk": "guaranteed"},
     "balloon.yaml": {},
     "coincide.yaml": {"nose-on-snout": "guaranteed"},
+    "pendulum.yaml": {"pivot": "guaranteed", "bob-on-rod": "guaranteed", "rod-length": "violated"},
+    "mickey-contact.yaml": {"nose-touches-snout": "violated"},
+    "ball-floor.yaml": {
+        "floor-left": "guaranteed",
+        "floor-right": "guaranteed",
+        "ball-above-floor": "violated",
+        "ball-area": "violated",
+    },
+}
+
+#: sample file → the constraints ``--repair`` repairs (verdict ``repaired``); every other
+#: constraint of the sample keeps its verdict of :data:`EXPECTED`.
+REPAIRED: dict[str, set[str]] = {
+    "mickey.yaml": {"head-area"},
+    "angle-distance-free.yaml": {"bob-distance", "bob-angle"},
+    "pendulum.yaml": {"rod-length"},
+    "ball-floor.yaml": {"ball-above-floor", "ball-area"},
 }
 
 #: (sample, constraint) → (the criterion that fails, a phrase of its reason), for every
@@ -75,6 +92,10 @@ REASONS: dict[tuple[str, str], tuple[str, str]] = {
         "linear",
         "the turn or length ratio between the two tangents changes",
     ),
+    ("pendulum.yaml", "rod-length"): ("linear", "the offset vector between the two points changes"),
+    ("mickey-contact.yaml", "nose-touches-snout"): ("linear", "touching is not kept by interpolation"),
+    ("ball-floor.yaml", "ball-above-floor"): ("linear", "is not kept by interpolation"),
+    ("ball-floor.yaml", "ball-area"): ("linear", "an area is not kept by interpolation"),
 }
 
 
@@ -121,14 +142,23 @@ def test_sample_has_a_description(name: str) -> None:
         assert "No constraints" in description
 
 
-def readme_rows() -> dict[str, dict[str, str]]:
-    """``samples/README.md``'s table: sample → {constraint: verdict} of its verdicts column."""
+def readme_rows(repaired: bool = False) -> dict[str, dict[str, str]]:
+    """``samples/README.md``'s table: sample → {constraint: verdict} of its verdicts column.
+
+    With ``repaired``, the verdicts after ``with `--repair`:`` in that column instead
+    (samples without such a part are left out).
+    """
     rows: dict[str, dict[str, str]] = {}
     for line in (SAMPLES / "README.md").read_text(encoding="utf-8").splitlines():
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
         if len(cells) != 3 or not re.fullmatch(r"`[\w.-]+`", cells[0]):
             continue
-        verdicts = dict(re.findall(r"`([\w-]+)` (guaranteed|observed|violated|broken-at-keys)", cells[2]))
+        before, _, after = cells[2].partition("with `--repair`:")
+        if repaired:
+            if after:
+                rows[cells[0].strip("`")] = dict(re.findall(r"`([\w-]+)` (repaired)", after))
+            continue
+        verdicts = dict(re.findall(r"`([\w-]+)` (guaranteed|observed|violated|broken-at-keys)", before))
         assert verdicts or cells[2] == "no constraints", line
         rows[cells[0].strip("`")] = verdicts
     return rows
@@ -136,6 +166,32 @@ def readme_rows() -> dict[str, dict[str, str]]:
 
 def test_readme_table_lists_every_sample_with_its_verdicts() -> None:
     assert readme_rows() == EXPECTED, "samples/README.md: one row per sample, its verdicts as in EXPECTED"
+
+
+def test_readme_table_says_what_repair_repairs() -> None:
+    """A row's ``with `--repair`: `NAME` repaired`` names exactly the parts of :data:`REPAIRED`."""
+    expected = {name: dict.fromkeys(sorted(cs), "repaired") for name, cs in REPAIRED.items()}
+    assert readme_rows(repaired=True) == expected
+    for name, cs in REPAIRED.items():
+        assert cs and all(EXPECTED[name][c] == "violated" for c in cs), "repair repairs violated constraints"
+
+
+@pytest.mark.parametrize("name", sorted(REPAIRED))
+def test_repair_repairs_the_violated_samples(name: str) -> None:
+    """``--repair``: the named parts become repaired, within tolerance on every frame; the rest keep their verdicts.
+
+    The guaranteed constraints stay guaranteed, at round-off level after repair.
+    """
+    scene = read_scene(SAMPLES / name).scene
+    checked = check(scene, name, plan(scene), repair=True)
+    got = {r.name: r for r in checked.results}
+    want = {c: "repaired" if c in REPAIRED[name] else v for c, v in EXPECTED[name].items()}
+    assert {n: r.verdict for n, r in got.items()} == want
+    for result in got.values():
+        for part in result.parts:
+            assert part.max_residual <= part.tolerance, (result.name, part.label)
+            if result.verdict == "guaranteed":
+                assert part.max_residual <= 1e-6 * part.tolerance, (result.name, part.label)
 
 
 def test_reasons_name_not_guaranteed_constraints_only() -> None:

@@ -252,3 +252,18 @@ def test_cells_take_an_annotation_over_the_onion_skin(tiny: Path) -> None:
     out = list(sheet.cells(scene, compile_scene(scene), numbers, times, onion=1, annotate=annotate))
     assert len(out) == 9 and seen == [(n, n) for n in range(9)]
     assert [c.key for c in out] == [n in KEYS for n in range(9)]
+
+
+def test_repair_draws_the_repaired_frames(tmp_path: Path) -> None:
+    """``--repair``: the cells between keys are drawn from the repaired CVs, the keys as drawn."""
+    pendulum = Path(__file__).resolve().parent.parent.parent / "samples" / "pendulum.yaml"
+    scene = tmp_path / "pendulum.yaml"
+    scene.write_text(pendulum.read_text(encoding="utf-8"), encoding="utf-8")
+    args = ("--frames", "0:8", "--every", "4", "--cell-width", "96", "--cols", "3")
+    _, plain = _sheet(scene, *args)
+    _, fixed = _sheet(scene, *args, "--repair")
+    grid = sheet.layout(3, 3, (480, 320), 96, title=True)
+    for i, moved in enumerate([False, True, True]):  # frames 0 (a key), 4 and 8
+        x, y = grid.origin(i)
+        cell = (slice(y, y + grid.cell_height), slice(x, x + grid.cell_width))
+        assert (plain[cell] != fixed[cell]).any() == moved, f"cell {i}"

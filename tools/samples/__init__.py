@@ -39,6 +39,9 @@ SAMPLES: dict[str, str] = {
     "branch-tube.yaml": "branch_tube",
     "balloon.yaml": "balloon",
     "coincide.yaml": "coincide",
+    "pendulum.yaml": "pendulum",
+    "mickey-contact.yaml": "mickey_contact",
+    "ball-floor.yaml": "ball_floor",
 }
 
 
