@@ -65,11 +65,14 @@ samples: $(RUN_STAMP)
 samples-check: $(RUN_STAMP)
 	$(BIN)/python -m tools.samples --check
 
-# the README's pictures (thesis Fig. 1.2 and 1.3), drawn by the tool itself; the suite fails
-# when they are stale (tests/review/test_docs_images.py reads the commands from here)
+# the README's pictures (thesis Fig. 1.2 and 1.3) and docs/constraints.md's repair before and
+# after, drawn by the tool itself; the suite fails when they are stale
+# (tests/review/test_docs_images.py reads the commands from here)
 docs-images: $(RUN_STAMP)
 	$(BIN)/inbetween sheet samples/mickey.yaml -o docs/images/mickey-sheet.png --overlay --every 12 --cols 5 --cell-width 200 --force -q
 	$(BIN)/inbetween sheet samples/mickey-b1.yaml -o docs/images/mickey-b1-sheet.png --overlay --every 12 --cols 5 --cell-width 200 --force -q
+	$(BIN)/inbetween sheet samples/mickey.yaml -o docs/images/mickey-repair-before.png --overlay --frames 24:48 --every 6 --cols 5 --cell-width 200 --force -q
+	$(BIN)/inbetween sheet samples/mickey.yaml -o docs/images/mickey-repair-after.png --overlay --frames 24:48 --every 6 --cols 5 --cell-width 200 --force -q --repair
 
 # the cheap checks first, the suite last (it also fails on stale samples and schemas)
 check: lint types schemas-check samples-check test

@@ -32,9 +32,16 @@ def recipe(target: str) -> list[list[str]]:
 COMMANDS = recipe("docs-images")
 
 
-def test_the_target_draws_sheets_of_the_two_figures() -> None:
+def test_the_target_draws_sheets_of_the_two_figures_and_the_repair() -> None:
     outputs = [words[words.index("-o") + 1] for words in COMMANDS]
-    assert outputs == ["docs/images/mickey-sheet.png", "docs/images/mickey-b1-sheet.png"]
+    assert outputs == [
+        "docs/images/mickey-sheet.png",
+        "docs/images/mickey-b1-sheet.png",
+        "docs/images/mickey-repair-before.png",
+        "docs/images/mickey-repair-after.png",
+    ]
+    before, after = COMMANDS[2:]
+    assert after == [*before[:4], "docs/images/mickey-repair-after.png", *before[5:], "--repair"]
     assert all(words[:2] == ["$(BIN)/inbetween", "sheet"] for words in COMMANDS)
     assert all("--overlay" in words for words in COMMANDS)
 
