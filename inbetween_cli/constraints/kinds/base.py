@@ -141,7 +141,10 @@ class Part(Generic[P]):
 
         ``--repair`` drives the vector toward the ball of its goal: a gap between two
         points is a smooth vector, where its length has a kink at 0 and turns with the
-        gap's direction. ``None``: the scalar residual is all there is.
+        gap's direction. The rows of ``idx`` are the solver's small moves of its first
+        row: the norm must be the residual on the first row and agree with it to first
+        order on the others (a kind may hold what it finds on the first row, such as
+        closest points, for the rest). ``None``: the scalar residual is all there is.
         """
         return None
 

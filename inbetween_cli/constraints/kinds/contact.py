@@ -16,6 +16,7 @@ only measured.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from math import comb
 from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
@@ -44,9 +45,40 @@ def _eval(basis: CurveBasis, cvs: Array, u: float) -> tuple[Array, Array, Array]
     return p, d1, d2
 
 
-def _clamp(basis: CurveBasis, u: float) -> float:
-    top = float(basis.segments)
-    return float(np.mod(u, top)) if basis.closed else float(np.clip(u, 0.0, top))
+class _Pieces:
+    """One curve at one time as Bézier pieces, evaluated at many parameters at once.
+
+    Hand-written because the closest-point search evaluates a few points at a time,
+    dozens of times per time measured (and ``--repair`` measures often): building a
+    basis row per point (:meth:`~inbetween_cli.geom.basis.CurveBasis.at`) cost 0.5 ms
+    each, 97 % of a repaired contact's time; the exact Bézier pieces
+    (:attr:`~inbetween_cli.geom.basis.CurveBasis.bezier_pieces`) and Bernstein
+    polynomials give the same points and derivatives for a few microseconds.
+    """
+
+    def __init__(self, basis: CurveBasis, cvs: Array) -> None:
+        d, segs = basis.degree, basis.segments
+        self.closed, self.segs, self.d = basis.closed, segs, d
+        ctrl = (basis.bezier_pieces @ cvs).reshape(segs, d + 1, -1)
+        #: Bézier CVs of each piece and of its first and second derivatives (hodographs).
+        self.ctrl = (ctrl, d * np.diff(ctrl, axis=1), d * (d - 1) * np.diff(ctrl, n=2, axis=1))
+
+    def clamp(self, u: Array) -> Array:
+        """Parameters kept inside the curve: wrapped when closed, clipped when open."""
+        top = float(self.segs)
+        return np.mod(u, top) if self.closed else np.clip(u, 0.0, top)
+
+    def at(self, u: Array, order: int) -> Array:
+        """The ``order``-th derivative (0, 1, 2) at global parameters ``u`` (m,); shape (m, dim)."""
+        seg = np.minimum(np.floor(u).astype(np.int64), self.segs - 1)
+        s = (u - seg)[:, None]
+        ctrl = self.ctrl[order][seg]  # (m, k + 1, dim), k = d - order
+        k = ctrl.shape[1] - 1
+        if k < 0:
+            return np.zeros((u.shape[0], ctrl.shape[2]))
+        j = np.arange(k + 1)
+        weights = np.array([comb(k, i) for i in j]) * s**j * (1.0 - s) ** (k - j)  # (m, k + 1)
+        return np.einsum("mj,mjd->md", weights, ctrl)
 
 
 def closest(ba: CurveBasis, ca: Array, bb: CurveBasis, cb: Array) -> tuple[float, float, float]:
@@ -58,38 +90,38 @@ def closest(ba: CurveBasis, ca: Array, bb: CurveBasis, cb: Array) -> tuple[float
     ca, cb : ndarray, shape (n, dim)
         The curves' CVs at one time.
     """
+    pa_, pb_ = _Pieces(ba, ca), _Pieces(bb, cb)
     ua = np.linspace(0.0, ba.segments, ba.segments * CONTACT_SAMPLES + 1)
     ub = np.linspace(0.0, bb.segments, bb.segments * CONTACT_SAMPLES + 1)
-    pa, pb = ba.at(ua) @ ca, bb.at(ub) @ cb
+    pa, pb = pa_.at(ua, 0), pb_.at(ub, 0)
     d2 = np.sum((pa[:, None, :] - pb[None, :, :]) ** 2, axis=2)
     flat = np.argsort(d2, axis=None, kind="stable")[:CANDIDATES]
-    best = (np.inf, 0.0, 0.0)
-    for k in flat:
-        i, j = divmod(int(k), d2.shape[1])
-        u, v = float(ua[i]), float(ub[j])
-        f = float(d2[i, j])
-        for _ in range(NEWTON_STEPS):
-            a0, a1, a2 = _eval(ba, ca, u)
-            b0, b1, b2 = _eval(bb, cb, v)
-            g = a0 - b0
-            grad = np.array([2 * g @ a1, -2 * g @ b1])
-            hess = np.array(
-                [[2 * (a1 @ a1 + g @ a2), -2 * (a1 @ b1)], [-2 * (a1 @ b1), 2 * (b1 @ b1 - g @ b2)]]
-            )
-            try:
-                step = np.linalg.solve(hess, grad)
-            except np.linalg.LinAlgError:
-                break
-            if not np.all(np.isfinite(step)):
-                break
-            nu, nv = _clamp(ba, u - step[0]), _clamp(bb, v - step[1])
-            nf = float(np.sum((_eval(ba, ca, nu)[0] - _eval(bb, cb, nv)[0]) ** 2))
-            if not nf < f:
-                break
-            u, v, f = nu, nv, nf
-        if f < best[0]:
-            best = (f, u, v)
-    return float(np.sqrt(best[0])), best[1], best[2]
+    i, j = np.divmod(flat, d2.shape[1])
+    u, v, f = ua[i], ub[j], d2[i, j]
+    alive = np.ones(u.shape[0], dtype=bool)
+    for _ in range(NEWTON_STEPS):  # every candidate at once; each stops at its first step that does not help
+        if not alive.any():
+            break
+        a0, a1, a2 = (pa_.at(u, k) for k in (0, 1, 2))
+        b0, b1, b2 = (pb_.at(v, k) for k in (0, 1, 2))
+        g = a0 - b0
+        gu, gv = 2 * np.sum(g * a1, axis=1), -2 * np.sum(g * b1, axis=1)
+        huu = 2 * (np.sum(a1 * a1, axis=1) + np.sum(g * a2, axis=1))
+        huv = -2 * np.sum(a1 * b1, axis=1)
+        hvv = 2 * (np.sum(b1 * b1, axis=1) - np.sum(g * b2, axis=1))
+        det = huu * hvv - huv * huv
+        with np.errstate(divide="ignore", invalid="ignore"):
+            su = (hvv * gu - huv * gv) / det
+            sv = (huu * gv - huv * gu) / det
+        ok = alive & (det != 0) & np.isfinite(su) & np.isfinite(sv)
+        nu = pa_.clamp(np.where(ok, u - su, u))
+        nv = pb_.clamp(np.where(ok, v - sv, v))
+        nf = np.sum((pa_.at(nu, 0) - pb_.at(nv, 0)) ** 2, axis=1)
+        better = ok & (nf < f)
+        u, v, f = np.where(better, nu, u), np.where(better, nv, v), np.where(better, nf, f)
+        alive = better
+    best = int(np.argmin(f))  # the first among equals, as the candidates were ranked
+    return float(np.sqrt(f[best])), float(u[best]), float(v[best])
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -126,6 +158,20 @@ class ContactPart(Part[NoParams]):
     def residual(self, ev: Evaluator, idx: slice | Array, params: NoParams) -> Array:
         """The minimum distance at each time; shape (m,)."""
         return np.array([d for d, _, _ in self.closest_at(ev, idx)], dtype=np.float64)
+
+    def repair_residual(self, ev: Evaluator, idx: slice | Array, params: NoParams) -> Array:
+        """``a(u) − b(v)`` at the first row's closest points ``(u, v)``, held for every row; (m, dim).
+
+        Its length is the residual on the first row. The other rows are the solver's
+        small moves of the first: the distance at the closest points is a minimum, so
+        its derivative is that of the gap at the points held (the envelope theorem),
+        and one closest-point search serves the whole batch.
+        """
+        ra, rb = ev.rig.curves[self.a], ev.rig.curves[self.b]
+        ca, cb = ev.cvs_at(self.a, idx), ev.cvs_at(self.b, idx)
+        _, u, v = closest(ra.basis, ca[0], rb.basis, cb[0])
+        row_a, row_b = ra.basis.at(np.array([u]))[0], rb.basis.at(np.array([v]))[0]
+        return np.einsum("n,mnd->md", row_a, ca) - np.einsum("n,mnd->md", row_b, cb)
 
     def linear(self, ev: Evaluator, params: NoParams) -> Criterion:
         """Never: the touching points move along the curves."""
