@@ -171,6 +171,8 @@ class Batch:
         self._open = False
 
     def __enter__(self) -> Batch:
+        self.done, self._pending = [], deque()
+        self._failed.clear()
         if self.threads:
             from concurrent.futures import ThreadPoolExecutor  # only renders need it
 
@@ -224,8 +226,7 @@ class Batch:
             if kind is None:
                 self._collect(wait=True)
         finally:
-            if kind is not None:
-                self._failed.set()  # the writes not started are skipped
+            self._failed.set()  # the writes not started are skipped (after an error or an interrupt)
             if pool is not None:
                 pool.shutdown(wait=True, cancel_futures=True)
             for future in self._pending:  # after an error: keep what finished, raise nothing new
