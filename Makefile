@@ -33,8 +33,10 @@ demo: $(RUN_STAMP)
 	@echo "frames written to $(CURDIR)/frames (frame_NNNN.svg, frame_NNNN.png, report.md, report.json)"
 	@echo "run the tool yourself as $(BIN)/inbetween (or after: . $(BIN)/activate)"
 
+# two processes, a test file each at a time (module fixtures are made once): about half
+# the time on two cores; `$(BIN)/python -m pytest` runs it in one process
 test: $(DEV_STAMP)
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n 2 --dist loadfile
 
 lint: $(DEV_STAMP)
 	$(BIN)/ruff check .
