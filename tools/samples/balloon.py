@@ -21,12 +21,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from .text import cvs_text, curve_lines, fmt_num, key, scene_text
+from .text import curve_lines, cvs_text, fmt_num, key, scene_text
 
 SNAP = False
 KAPPA = 4.0 / 3.0 * np.tan(np.pi / 8)
 #: t → (knot x, knot y, radius, height, lean in x of the top)
-KEYS = {0: (320.0, 120.0, 18.0, 40.0, 0.0), 24: (320.0, 120.0, 60.0, 130.0, 6.0), 48: (330.0, 130.0, 78.0, 170.0, 24.0)}
+KEYS = {
+    0: (320.0, 120.0, 18.0, 40.0, 0.0),
+    24: (320.0, 120.0, 60.0, 130.0, 6.0),
+    48: (330.0, 130.0, 78.0, 170.0, 24.0),
+}
 #: Rows along u: (radius as a fraction of R, height as a fraction of H)
 PROFILE = ((0.0, 0.0), (0.45, 0.02), (1.0, 0.25), (1.0, 0.5), (1.0, 0.75), (0.55, 1.0), (0.0, 1.0))
 EXTRA = {24: ", bias: 0.3"}
@@ -62,6 +66,7 @@ def string(cvs: np.ndarray, x: float, y: float) -> np.ndarray:
 
 
 def grid_lines(cvs: np.ndarray) -> str:
+    """A CV grid as one YAML flow list of rows."""
     return "[" + ", ".join(cvs_text(row) for row in cvs) + "]"
 
 
