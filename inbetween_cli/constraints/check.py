@@ -191,7 +191,10 @@ class Checker(Evaluator):
         return out
 
     def check_repaired(
-        self, specs: list[ConstraintSpec], frames: NDArray[np.int64], frame_times: Array
+        self,
+        specs: list[ConstraintSpec] | tuple[ConstraintSpec, ...],
+        frames: NDArray[np.int64],
+        frame_times: Array,
     ) -> tuple[list[ConstraintResult], Checker]:
         """Check, repair the violated parts (:mod:`.repair`) over ``frames``, and check again.
 
