@@ -74,6 +74,7 @@ REPAIRED: dict[str, set[str]] = {
     "mickey.yaml": {"head-area"},
     "angle-distance-free.yaml": {"bob-distance", "bob-angle"},
     "pendulum.yaml": {"rod-length"},
+    "mickey-contact.yaml": {"nose-touches-snout"},
     "ball-floor.yaml": {"ball-above-floor", "ball-area"},
 }
 
