@@ -73,6 +73,10 @@ class RepairReport(_Out):
     )
     frame: int = Field(description="The first frame showing that move.")
     residual_after: float = Field(description="The largest residual on the output frames after repair.")
+    moves: list[float] = Field(
+        default_factory=list,
+        description="The largest move of one CV of the part's curves at each frame of the part's series, in px.",
+    )
     failed: str | None = Field(
         None, description="Why the part is still violated after repair (null when it is repaired)."
     )
@@ -232,6 +236,7 @@ def part_report(p: PartResult) -> PartReport:
             max_correction=clean(p.repair.max_correction),
             frame=p.repair.frame,
             residual_after=max(series.residual, default=0.0),
+            moves=[] if p.moves is None else [clean(float(m)) for m in p.moves][: len(frames)],
             failed=p.repair.failed or None,
         ),
     )
@@ -594,7 +599,10 @@ def merge(reports: list[Report]) -> Report:
             if repairs:  # every shard repaired the whole range: the same moves; the frames' residuals
                 after = max(r.residual_after for r in repairs)
                 failed = next((r.failed for r in repairs if r.failed), None)
-                fix = repairs[0].model_copy(update={"residual_after": after, "failed": failed})
+                moves = [m for r in repairs for m in r.moves]
+                fix = repairs[0].model_copy(
+                    update={"residual_after": after, "failed": failed, "moves": moves}
+                )
                 merged = merged.model_copy(update={"repair": fix})
                 if failed is None and after <= merged.tolerance and verdict != "broken-at-keys":
                     verdict = "repaired"

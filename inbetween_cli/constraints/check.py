@@ -57,7 +57,7 @@ class PartResult:
     scene's whole time range (:mod:`.bounds`): exact where the part's residuals are
     polynomials in time, else the sampled maximum (``exact`` false); ``span`` is that
     range ``(t₀, t₁)``. ``repair`` is what ``--repair`` did for the part (:mod:`.repair`),
-    or ``None``.
+    or ``None``; ``moves`` (F,) its largest CV move at each output frame, in px.
     """
 
     label: str
@@ -80,6 +80,7 @@ class PartResult:
     bound: Bound | None = None
     span: tuple[float, float] = (0.0, 0.0)
     repair: PartRepair | None = None
+    moves: Array | None = None
 
 
 @dataclass(frozen=True)
@@ -225,8 +226,9 @@ class Checker(Evaluator):
                 if fixed is None:
                     mine.append(p)
                     continue
+                moves = fixed.at(self.frame_times)
                 if p.verdict == "violated" and (fixed.failed or not self.n_frames):
-                    mine.append(replace(p, repair=fixed))
+                    mine.append(replace(p, repair=fixed, moves=moves))
                     continue
                 i = int(np.argmax(p.frame_residuals)) if self.n_frames else 0
                 top = float(p.frame_residuals[i]) if self.n_frames else 0.0
@@ -241,6 +243,7 @@ class Checker(Evaluator):
                         between_t=None,
                         bound=Bound(top, t, False),
                         repair=fixed,
+                        moves=moves,
                     )
                 )
             out.append(replace(r, verdict=combine(m.verdict for m in mine), parts=tuple(mine)))

@@ -39,7 +39,7 @@ so frames, shards and ``--jobs`` give the same bytes.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -67,7 +67,7 @@ HALVINGS = 8
 RANK_TOL = 1e-10
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class PartRepair:
     """What repair did for one violated part.
 
@@ -79,11 +79,22 @@ class PartRepair:
         The first frame showing that move.
     failed : str
         Empty when every frame ends within tolerance; else why not, in plain words.
+    times, moves : ndarray, shape (T,)
+        The largest move of one CV of the part's curves at each drawing time repair
+        solved (zero at keys and where nothing needed it), in px.
     """
 
     max_correction: float
     frame: int
     failed: str = ""
+    times: Array = field(default_factory=lambda: np.zeros(0))
+    moves: Array = field(default_factory=lambda: np.zeros(0))
+
+    def at(self, t: Array) -> Array:
+        """The largest move at drawing times ``t`` (m,), linear between the times solved; px."""
+        if self.times.shape[0] == 0:
+            return np.zeros(np.shape(t))
+        return np.interp(t, self.times, self.moves, left=0.0, right=0.0)
 
 
 @dataclass(frozen=True)
@@ -183,7 +194,7 @@ def repair(
         t = float(times[w])
         shown = frames[frame_times == t]
         frame = int(shown.min()) if shown.size else int(frames[np.searchsorted(frame_times, t) - 1])
-        out[i] = PartRepair(float(size[w]), frame, failed.get(i, ""))
+        out[i] = PartRepair(float(size[w]), frame, failed.get(i, ""), times, size)
     return Repair(rig, out)
 
 

@@ -168,6 +168,10 @@ def test_cli_repair_report_and_exit_status(tmp_path: Path) -> None:
     assert area["verdict"] == "repaired"
     fix = area["parts"][0]["repair"]
     assert fix["max_correction"] > 1 and fix["residual_after"] <= area["tolerance"] and fix["failed"] is None
+    # the move at every frame of the series: zero at the keys, the largest at the frame named
+    moves = dict(zip(area["parts"][0]["series"]["frames"], fix["moves"], strict=True))
+    assert len(moves) == 49 and moves[0] == moves[24] == moves[48] == 0.0
+    assert max(moves.values()) == fix["max_correction"] == moves[fix["frame"]]
     assert "- repair: moved CVs by up to" in (out / "report.md").read_text()
     # without --repair the same scene is violated (exit 1); --strict refuses a repaired one
     assert (
