@@ -126,7 +126,7 @@ class Evaluator:
         return slice(start, stop)
 
     def probe(self, t: float, cvs: dict[str, Array]) -> tuple[Evaluator, slice]:
-        """This scene evaluated on given CVs: ``m`` copies of time ``t`` whose CVs are ``cvs``.
+        """The scene evaluated on given CVs: ``m`` copies of time ``t`` whose CVs are ``cvs``.
 
         ``cvs`` maps curve names to arrays of shape (m, n, dim) (the curves a part
         involves, at least); a part's residual on the returned evaluator and slice is
