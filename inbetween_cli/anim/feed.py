@@ -107,6 +107,52 @@ def constraint_series(
     return out
 
 
+def repair_moves(report: dict[str, Any], frames: Sequence[int]) -> dict[str, list[float | None]]:
+    """Each repaired constraint's largest CV move (px) at each of ``frames``.
+
+    The value at a frame is the largest over the constraint's parts that have a
+    ``repair`` in the report of that part's ``repair.moves``, which holds one move per
+    frame of the part's ``series.frames``. ``None`` where no repaired part was measured
+    at a frame (the frame is not in its series, or its move is missing or not finite).
+    A constraint with no repaired part (no ``repair`` in any part, ``--repair`` not
+    asked for) is left out.
+
+    Parameters
+    ----------
+    report : dict
+        The ``report.json`` object.
+    frames : sequence of int
+        The job's output frame numbers, in order.
+
+    Returns
+    -------
+    dict of str to list
+        ``len(frames)`` values (px, or ``None``) per repaired constraint name, in the
+        report's order.
+    """
+    frames = [int(f) for f in frames]
+    out: dict[str, list[float | None]] = {}
+    for c in report.get("constraints", []):
+        per_part: list[dict[int, float]] = []
+        for p in c.get("parts", []):
+            repair, series = p.get("repair"), p.get("series")
+            if not repair or not series:
+                continue
+            at: dict[int, float] = {}
+            for f, m in zip(series.get("frames", []), repair.get("moves") or [], strict=False):
+                if m is not None and math.isfinite(float(m)):
+                    at[int(f)] = float(m)
+            per_part.append(at)
+        if not per_part:
+            continue
+        values: list[float | None] = []
+        for f in frames:
+            known = [at[f] for at in per_part if f in at]
+            values.append(max(known) if known else None)
+        out[c["name"]] = values
+    return out
+
+
 class AnimationFeed:
     """The animated files of one render: :meth:`add` every output frame in order, then :meth:`close`.
 
@@ -191,13 +237,23 @@ class AnimationFeed:
             self.player.add_frame(frame, duration, layer)
 
     def close(self, report: Any = None, series: dict[str, list[float | None]] | None = None) -> None:
-        """Finish every file (the player with ``report`` and ``series``) and rename them into place."""
+        """Finish every file and rename them into place.
+
+        The player gets ``report``, ``series`` and, for each constraint that ``--repair``
+        repaired, its CV moves per frame (:func:`repair_moves` of the report).
+        """
         try:
             self._flush()
             for w in self.writers:
                 w.close()
             if self.player is not None:
-                self.player.close(report, series)
+                moves = None
+                if report is not None and hasattr(report, "model_dump"):
+                    report = report.model_dump(mode="json", by_alias=True)
+                if isinstance(report, dict) and self.player.first is not None:
+                    first = self.player.first
+                    moves = repair_moves(report, range(first, first + self.player.count)) or None
+                self.player.close(report, series, moves)
         except BaseException:
             self.abort()
             raise

@@ -9,14 +9,15 @@ has play/pause, a scrub bar, the frame number and time (``(n - first) / fps``), 
 keys, loop, speed, zoom, onion skin (the N previous and next drawings ghosted and
 tinted: vermillion before, blue after) and a toggle for the constraint overlay; beside
 it each constraint's verdict, the reason of its first failing criterion per part, and
-its residual per frame as a chart with the tolerance line and the current frame marked;
-clicking the chart jumps to that frame.
+its residual per frame as a chart with the tolerance line and the current frame marked
+(with ``--repair``, a repaired constraint's largest CV move per frame as a second line on
+an axis of its own); clicking the chart jumps to that frame.
 
 Streaming: :meth:`HtmlPlayerWriter.add` writes one record per call to a temporary
 beside the target (:class:`~._base.Output`), so memory stays flat in the number of
 frames; consecutive frames with the same SVG text (held drawings) are written once,
 and those are the *drawings* the onion skin steps through. :meth:`HtmlPlayerWriter.close`
-writes the report and the residual series, then the script, and renames the
+writes the report, the residual series and the repair moves, then the script, and renames the
 temporary over ``index.html``.
 
 Escaping: data goes in as JSON with ``<``, ``>``, ``&`` and the line separators
@@ -207,8 +208,13 @@ class HtmlPlayerWriter:
             )
         self.add(frame.number, to_svg(frame), None if overlay is None else to_svg(overlay), duration)
 
-    def close(self, report: Any = None, series: dict[str, list[float | None]] | None = None) -> None:
-        """Write the report and the residual series, the script, and rename over ``path``.
+    def close(
+        self,
+        report: Any = None,
+        series: dict[str, list[float | None]] | None = None,
+        moves: dict[str, list[float | None]] | None = None,
+    ) -> None:
+        """Write the report, the residual series and the repair moves, the script, and rename over ``path``.
 
         Parameters
         ----------
@@ -219,6 +225,11 @@ class HtmlPlayerWriter:
             Each constraint's residual at each output frame (``count`` values, in the
             report's unit; ``None`` or NaN where not measured), keyed by constraint name.
             Charted against the tolerance from the report.
+        moves : dict of str to list of float, optional
+            For each constraint that ``--repair`` repaired, the largest CV move (px) at
+            each output frame (``count`` values, ``None`` where not measured): charted
+            beside its residual, on an axis of its own
+            (:func:`~inbetween_cli.anim.feed.repair_moves`).
         """
         self._check_open()
         if self.count == 0:
@@ -231,16 +242,20 @@ class HtmlPlayerWriter:
             raise ValueError(
                 f"{self.path}: report must be the report.json object, not {type(report).__name__}"
             )
-        pairs = []
-        for name, values in (series or {}).items():
-            values = list(values)
-            if len(values) != self.count:
-                self.abort()
-                raise ValueError(
-                    f"{self.path}: series {name!r} has {len(values)} values for {self.count} frames"
-                )
-            pairs.append([str(name), [None if v is None else float(v) for v in values]])
-        data = finite_or_none({"frames": self.count, "report": report, "series": pairs})
+        data: dict[str, Any] = {"frames": self.count, "report": report}
+        for key, given in (("series", series), ("moves", moves)):
+            pairs = []
+            for name, values in (given or {}).items():
+                values = list(values)
+                if len(values) != self.count:
+                    self.abort()
+                    raise ValueError(
+                        f"{self.path}: {key} {name!r} has {len(values)} values for {self.count} frames"
+                    )
+                pairs.append([str(name), [None if v is None else float(v) for v in values]])
+            if key == "series" or pairs:
+                data[key] = pairs
+        data = finite_or_none(data)
         _, tail = _template()
         self._out.write(
             b'<script type="application/json" id="ib-data">'

@@ -6,7 +6,9 @@
  *                 "svg": SVG text (absent: the previous record's drawing is held),
  *                 "ov": overlay SVG text, or "ovsame": 1 (the previous record's overlay)}
  *   #ib-data      {"frames": output frame count, "report": report.json or null,
- *                 "series": [[constraint name, [residual or null per output frame]], ...]}
+ *                 "series": [[constraint name, [residual or null per output frame]], ...],
+ *                 "moves": [[constraint name, [largest CV move (px) or null per output frame]], ...]
+ *                 (only with --repair, for the constraints it repaired)}
  * Every text from the data reaches the page through textContent or setAttribute, never
  * as markup; SVG text is parsed as XML by DOMParser.
  */
@@ -197,7 +199,7 @@
 
   // ---- constraints: verdict, reasons, residual chart
   var VERDICT = { "guaranteed": "\u2713 guaranteed", "observed": "\u25cb observed",
-    "violated": "\u2717 violated", "broken-at-keys": "\u2717 broken at keys" };
+    "repaired": "\u2713 repaired", "violated": "\u2717 violated", "broken-at-keys": "\u2717 broken at keys" };
   var CRITERIA = ["linear", "keys", "conformity", "unique"];
   function firstFailure(part) {
     var crit = part.criteria || {};
@@ -209,8 +211,12 @@
     return null;
   }
 
-  function chart(values, tol, unit) {
-    var CW = 480, CH = 140, L = 56, R = 8, T = 8, B = 22;
+  function isNum(v) { return v !== null && v !== undefined && isFinite(v); }
+
+  // values: residual per frame; moves (optional): the repair's largest CV move (px) per frame,
+  // drawn as a second line against an axis of its own on the right
+  function chart(values, tol, unit, moves) {
+    var CW = 480, CH = 140, L = 56, R = moves ? 48 : 8, T = 8, B = 22;
     var finite = values.filter(function (v) { return v !== null && isFinite(v); });
     var hasTol = tol !== null && tol !== undefined && isFinite(tol);
     var all = finite.concat(hasTol ? [tol] : []);
@@ -232,7 +238,8 @@
     var n = values.length;
     function tx(i) { return L + (CW - L - R) * (n > 1 ? i / (n - 1) : 0.5); }
     var svg = svgEl("svg", { "class": "chart", viewBox: "0 0 " + CW + " " + CH, width: CW, height: CH, role: "img" });
-    svg.setAttribute("aria-label", "residual per frame" + (log ? ", log scale" : ""));
+    svg.setAttribute("aria-label", "residual per frame" + (log ? ", log scale" : "") +
+      (moves ? "; CV move (px) per frame" : ""));
     var axisTop = log ? Math.pow(10, y1) : y1, axisBottom = log ? Math.pow(10, y0) : y0;
     svg.appendChild(svgEl("line", { "class": "axis", x1: L, y1: T, x2: L, y2: CH - B }));
     svg.appendChild(svgEl("line", { "class": "axis", x1: L, y1: CH - B, x2: CW - R, y2: CH - B }));
@@ -272,10 +279,45 @@
       points.appendChild(c);
     });
     svg.appendChild(points);
+    var my = null;
+    if (moves) {
+      var mfinite = moves.filter(isNum);
+      var mhi = mfinite.length ? Math.max.apply(null, mfinite) : 0;
+      var mtop = mhi > 0 ? mhi * 1.05 : 1;
+      my = function (v) { return T + (CH - T - B) * (mtop - v) / mtop; };
+      var xr = CW - R;
+      svg.appendChild(svgEl("line", { "class": "axis move-axis", x1: xr, y1: T, x2: xr, y2: CH - B }));
+      label(xr + 4, T + 8, fmt(mtop), "start", "move-label");
+      label(xr + 4, CH - B, "0", "start", "move-label");
+      var side = svgEl("text", { "class": "move-label move-title", x: 0, y: 0, "text-anchor": "middle",
+        transform: "translate(" + (CW - 6) + " " + ((T + CH - B) / 2) + ") rotate(-90)" });
+      side.textContent = "CV move (px)";
+      svg.appendChild(side);
+      var md = "", mpen = false;
+      moves.forEach(function (v, i) {
+        if (!isNum(v)) { mpen = false; return; }
+        md += (mpen ? "L" : "M") + tx(i).toFixed(2) + " " + my(v).toFixed(2);
+        mpen = true;
+      });
+      if (md) svg.appendChild(svgEl("path", { "class": "moves", d: md }));
+      var mpoints = svgEl("g", { "class": "move-points" });
+      moves.forEach(function (v, i) {
+        if (!isNum(v)) return;
+        var c = svgEl("circle", { "class": "mv", cx: tx(i).toFixed(2), cy: my(v).toFixed(2),
+          r: n > 200 ? 1 : 2, "data-index": i });
+        var title = svgEl("title", {});
+        title.textContent = "frame " + numbers[i] + ": CV move " + fmt(v) + " px";
+        c.appendChild(title);
+        mpoints.appendChild(c);
+      });
+      svg.appendChild(mpoints);
+    }
     var cursor = svgEl("line", { "class": "cursor", x1: 0, y1: T, x2: 0, y2: CH - B });
     var ring = svgEl("circle", { "class": "mark", r: 5, cx: -10, cy: -10 });
+    var mring = moves ? svgEl("circle", { "class": "mark move-mark", r: 4, cx: -10, cy: -10 }) : null;
     svg.appendChild(cursor);
     svg.appendChild(ring);
+    if (mring) svg.appendChild(mring);
     svg.addEventListener("click", function (ev) {
       var target = ev.target.closest ? ev.target.closest("[data-index]") : null;
       if (target) { jump(Number(target.getAttribute("data-index"))); return; }
@@ -288,15 +330,20 @@
       mark: function (i) {
         var x = tx(i).toFixed(2);
         cursor.setAttribute("x1", x); cursor.setAttribute("x2", x);
+        if (mring) {
+          var m = moves[i];
+          if (isNum(m)) { mring.setAttribute("cx", x); mring.setAttribute("cy", my(m).toFixed(2)); }
+          else mring.setAttribute("cx", "-10");
+        }
         var v = values[i];
-        if (v === null || v === undefined || !isFinite(v)) { ring.setAttribute("cx", "-10"); return; }
+        if (!isNum(v)) { ring.setAttribute("cx", "-10"); return; }
         ring.setAttribute("cx", x); ring.setAttribute("cy", ty(v).toFixed(2));
       }
     };
   }
 
   var charts = [];
-  function panel(c, values) {
+  function panel(c, values, moves) {
     var box = el("section", { "class": "constraint " + (c.verdict || "unknown") });
     var h = el("h2", {});
     if (c.verdict) h.appendChild(el("span", { "class": "badge" }, VERDICT[c.verdict] || c.verdict));
@@ -307,14 +354,24 @@
       box.appendChild(el("p", { "class": "figures" }, "max " + fmt(c.max_residual) + " " + (c.unit || "") +
         " at frame " + c.worst_frame + " (tolerance " + fmt(c.tolerance) + ")"));
     }
+    var repairs = (c.parts || []).filter(function (p) { return p.repair; });
+    if (repairs.length) {
+      var worst = repairs.reduce(function (a, p) {
+        return isNum(p.repair.max_correction) && (!isNum(a.repair.max_correction) ||
+          p.repair.max_correction > a.repair.max_correction) ? p : a;
+      });
+      box.appendChild(el("p", { "class": "figures repair" }, "repair moved CVs by up to " +
+        fmt(worst.repair.max_correction) + " px at frame " + worst.repair.frame));
+    }
     if (values) {
       var now = el("p", { "class": "now" });
       box.appendChild(now);
-      var ch = chart(values, c.tolerance, c.unit);
+      var ch = chart(values, c.tolerance, c.unit, moves || null);
       box.appendChild(ch.node);
       charts.push({ mark: function (i) {
         ch.mark(i);
-        now.textContent = "frame " + numbers[i] + ": " + fmt(values[i]) + " " + (c.unit || "");
+        now.textContent = "frame " + numbers[i] + ": " + fmt(values[i]) + " " + (c.unit || "") +
+          (moves ? " \u00b7 CV move " + fmt(moves[i]) + " px" : "");
       } });
     } else {
       box.appendChild(el("p", { "class": "empty" }, "no residuals per frame"));
@@ -324,6 +381,9 @@
     parts.forEach(function (p) {
       var why = p.verdict !== "guaranteed" ? firstFailure(p) : null;
       if (why) reasons.appendChild(el("li", {}, p.label + ": " + why));
+      if (p.repair && p.repair.failed) {
+        reasons.appendChild(el("li", {}, p.label + ": repair not enough: " + p.repair.failed));
+      }
     });
     if (reasons.children.length) box.appendChild(reasons);
     if (parts.length) {
@@ -356,20 +416,23 @@
     var aside = $("constraints");
     var byName = new Map();
     (data.series || []).forEach(function (pair) { byName.set(pair[0], pair[1]); });
+    var movesOf = new Map();
+    (data.moves || []).forEach(function (pair) { movesOf.set(pair[0], pair[1]); });
     var shown = new Set();
     var constraints = report && report.constraints ? report.constraints : [];
     constraints.forEach(function (c) {
       shown.add(c.name);
-      aside.appendChild(panel(c, byName.has(c.name) ? byName.get(c.name) : null));
+      aside.appendChild(panel(c, byName.has(c.name) ? byName.get(c.name) : null, movesOf.get(c.name)));
     });
     byName.forEach(function (values, name) {
-      if (!shown.has(name)) aside.appendChild(panel({ name: name }, values));
+      if (!shown.has(name)) aside.appendChild(panel({ name: name }, values, movesOf.get(name)));
     });
     if (!aside.children.length) aside.appendChild(el("p", { "class": "empty" }, "No constraints."));
     if (report && report.summary) {
       var s = report.summary;
       $("summary").textContent = (report.scene ? report.scene + ": " : "") + s.total + " constraints: " +
-        s.guaranteed + " guaranteed, " + s.observed + " observed, " + s.violated + " violated, " +
+        s.guaranteed + " guaranteed, " + s.observed + " observed, " +
+        (s.repaired !== undefined ? s.repaired + " repaired, " : "") + s.violated + " violated, " +
         s["broken-at-keys"] + " broken at keys \u00b7 " + count + " frames at " + fps + " fps";
     } else {
       $("summary").textContent = count + " frames at " + fps + " fps";
