@@ -63,7 +63,8 @@ def ball_cvs(x: float, bottom: float | None, sy: float) -> Array:
     cy = bottom - sy * BALL_R
     cvs = np.round(np.c_[x + RHO / sy * np.cos(ang), cy + RHO * sy * np.sin(ang)], 3)
     low = float((CurveBasis("bspline", 3, 8, True).at(np.linspace(0, 8, 8 * 256 + 1)) @ cvs)[:, 1].max())
-    out: Array = cvs - [0.0, np.ceil(max(low - bottom, 0.0) * 1000) / 1000]
+    lift = float(np.ceil(max(low - bottom, 0.0) * 1000)) / 1000
+    out: Array = cvs - np.array([0.0, lift])
     return out
 
 
