@@ -564,7 +564,9 @@ def main(argv: list[str] | None = None) -> int:
         f"== the {count} samples (SVG), in turns: one command {together:.2f} s, {count} commands {each:.2f} s"
     )
     print(f"  one command for all: {each / together:.2f}× faster\n")
-    many_scenes.report(repeat)  # --jobs 2: one command against one per scene; one pool against a pool per scene
+    many_scenes.report(
+        repeat
+    )  # --jobs 2: one command against one per scene; one pool against a pool per scene
     film_frames = list(FrameBuilder(film_scene, compile_scene(film_scene)).frames(*_film_job(film_scene)))
     print("== rasterisers on the film case (png.raster alone, one thread, in turns)")
     from inbetween_cli.render import raster

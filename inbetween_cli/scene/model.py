@@ -598,7 +598,9 @@ class PatchPoint(Model):
 
     kind: Literal["point"]
     name: str | None = Field(None, description="Name in the report; default kind + index.")
-    uv: tuple[Number, Number] = Field(description="Where on the surface: (u, v) in [0, rows' segments] × [0, columns' segments].")
+    uv: tuple[Number, Number] = Field(
+        description="Where on the surface: (u, v) in [0, rows' segments] × [0, columns' segments]."
+    )
     curve: str = Field(description="Curve name (3D CVs).")
     at: Param = Field(description="Where on the curve.")
     tolerance: Positive | None = Field(None, description="Tolerance in scene units.")
@@ -613,8 +615,12 @@ class PatchIso(Model):
 
     kind: Literal["iso"]
     name: str | None = Field(None, description="Name in the report; default kind + index.")
-    u: Number | Literal["start", "end"] | None = Field(None, description="The iso-line u = this (a curve along v).")
-    v: Number | Literal["start", "end"] | None = Field(None, description="The iso-line v = this (a curve along u).")
+    u: Number | Literal["start", "end"] | None = Field(
+        None, description="The iso-line u = this (a curve along v)."
+    )
+    v: Number | Literal["start", "end"] | None = Field(
+        None, description="The iso-line v = this (a curve along u)."
+    )
     curve: str = Field(description="Curve name (3D CVs).")
     tolerance: Positive | None = Field(None, description="Tolerance in scene units.")
 
@@ -626,12 +632,16 @@ class Patch(Model):
     """A tensor-product surface drawn at a few keys, every CV on its own trajectory (§7.5)."""
 
     basis: Literal["bezier", "bspline"] = Field("bezier", description="Basis in both directions.")
-    degree: Annotated[int, Field(strict=True, ge=1, le=12)] | tuple[
-        Annotated[int, Field(strict=True, ge=1, le=12)], Annotated[int, Field(strict=True, ge=1, le=12)]
-    ] = Field(3, description="Degree in u (rows) and v (columns): one number for both, or [du, dv].")
-    closed: Annotated[bool, Field(strict=True)] | tuple[
-        Annotated[bool, Field(strict=True)], Annotated[bool, Field(strict=True)]
-    ] = Field(False, description="Closed (periodic) in u and in v: one value for both, or [u, v].")
+    degree: (
+        Annotated[int, Field(strict=True, ge=1, le=12)]
+        | tuple[
+            Annotated[int, Field(strict=True, ge=1, le=12)], Annotated[int, Field(strict=True, ge=1, le=12)]
+        ]
+    ) = Field(3, description="Degree in u (rows) and v (columns): one number for both, or [du, dv].")
+    closed: (
+        Annotated[bool, Field(strict=True)]
+        | tuple[Annotated[bool, Field(strict=True)], Annotated[bool, Field(strict=True)]]
+    ) = Field(False, description="Closed (periodic) in u and in v: one value for both, or [u, v].")
     style: PatchStyle = PatchStyle()
     interpolation: InterpolationOverride = InterpolationOverride()
     keys: list[PatchKey] = Field(min_length=1)
