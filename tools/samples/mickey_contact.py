@@ -11,10 +11,10 @@ them. Both curves share keys and TCB.
 
 Expected verdict: nose-touches-snout violated (linear: touching is not kept by
 interpolation): interpolated CVs of a turn cut its corners, the snout shrinks between
-the keys and the nose parts from it by a few px. With --repair it is repaired: the least
-change of each frame's CVs brings the nose back onto the snout (within half the
-tolerance) and the frames show them touching. Compare mickey.yaml (the nose attached at
-the fixed parameter 1.5).
+the keys and the nose parts from it, by up to 12.7 px. With --repair it is repaired:
+the least change of each frame's CVs (the nose's and the snout's) brings the nose back
+onto the snout (within half the tolerance) and the frames show them touching. Compare
+mickey.yaml (the nose attached at the fixed parameter 1.5).
 """
 
 from __future__ import annotations
