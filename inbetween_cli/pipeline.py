@@ -550,6 +550,8 @@ def render(
 
         drawn = f" raster={raster.chosen()}"
 
+    repaired = builder.rig.corrected
+
     def inputs(name: str) -> str:
         if name in animations:  # made from every frame of the job (and the player from the report)
             made = f"animation {first}..{last}"
@@ -563,6 +565,8 @@ def render(
             made = "plain"
         if name.endswith(".png") or animations.get(name) in RASTER_FORMATS:
             made += drawn
+        if repaired:  # --repair moved CVs: the same scene draws other pictures
+            made += " repaired"
         return sha256(f"{key}\n{name}\n{made}".encode())
 
     def names_of(number: int) -> list[str]:

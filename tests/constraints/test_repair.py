@@ -219,3 +219,16 @@ def test_report_merge_keeps_repaired(tmp_path: Path) -> None:
     assert [p["repair"] for c in merged["constraints"] for p in c["parts"]] == [
         p["repair"] for c in one["constraints"] for p in c["parts"]
     ]
+
+
+def test_resume_redraws_frames_made_without_repair(tmp_path: Path) -> None:
+    scene, out = str(SAMPLES / "tcb-mismatch.yaml"), tmp_path / "frames"
+    invoke(scene, "-o", str(out), "--format", "svg", "-q")
+    plain = (out / "frame_0010.svg").read_bytes()
+    assert invoke(scene, "-o", str(out), "--format", "svg", "--repair", "--resume", "-q").exit_code == 0
+    assert (out / "frame_0010.svg").read_bytes() != plain  # drawn again, from the repaired CVs
+    fresh = tmp_path / "fresh"
+    invoke(scene, "-o", str(fresh), "--format", "svg", "--repair", "-q")
+    assert (out / "frame_0010.svg").read_bytes() == (fresh / "frame_0010.svg").read_bytes()
+    # and the keys' frames, which repair leaves alone, are kept as they were
+    assert (out / "frame_0000.svg").read_bytes() == (fresh / "frame_0000.svg").read_bytes()
