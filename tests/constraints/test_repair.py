@@ -230,5 +230,5 @@ def test_resume_redraws_frames_made_without_repair(tmp_path: Path) -> None:
     fresh = tmp_path / "fresh"
     invoke(scene, "-o", str(fresh), "--format", "svg", "--repair", "-q")
     assert (out / "frame_0010.svg").read_bytes() == (fresh / "frame_0010.svg").read_bytes()
-    # and the keys' frames, which repair leaves alone, are kept as they were
+    # a key's frame, which repair does not move, is the same bytes either way
     assert (out / "frame_0000.svg").read_bytes() == (fresh / "frame_0000.svg").read_bytes()
