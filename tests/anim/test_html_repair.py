@@ -152,6 +152,11 @@ def test_the_repaired_constraint_charts_its_cv_moves_and_says_repaired(browser, 
     labels = [t.get_property("textContent") for t in fixed.find_elements("css selector", "svg.chart text")]
     assert "CV move (px)" in labels
     assert not panels[0].find_elements("css selector", "path.moves, circle.mv, .move-title")
+    fixed.find_element("css selector", "details summary").click()
+    row = fixed.find_element("css selector", "details tr.repair").text
+    fix = head["parts"][0]["repair"]
+    assert row.split()[:7] == ["repair", "moved", "CVs", "by", "up", "to", f"{fix['max_correction']:.3g}"]
+    assert f"px (frame {fix['frame']}), residual after" in row
     # the frame readout gives the move, and the move points are ordered like the frames
     browser.execute_script("inbetweenPlayer.show(3)")
     assert f"CV move {float(f'{moves[3]:.3g}'):g} px" in fixed.find_element("css selector", ".now").text

@@ -396,6 +396,16 @@
         row.appendChild(el("td", {}, VERDICT[p.verdict] || p.verdict));
         row.appendChild(el("td", {}, "max " + fmt(p.max_residual) + " " + (p.unit || "")));
         table.appendChild(row);
+        if (p.repair) {
+          var rr = el("tr", { "class": "repair" });
+          rr.appendChild(el("td", {}, "\u00a0\u00a0repair"));
+          var what = el("td", {}, "moved CVs by up to " + fmt(p.repair.max_correction) + " px (frame " +
+            p.repair.frame + "), residual after " + fmt(p.repair.residual_after) + " " + (p.unit || "") +
+            (p.repair.failed ? "; not enough: " + p.repair.failed : ""));
+          what.colSpan = 2;
+          rr.appendChild(what);
+          table.appendChild(rr);
+        }
         Object.keys(p.criteria || {}).forEach(function (name) {
           var cr = p.criteria[name];
           var r2 = el("tr", {});
