@@ -8,6 +8,8 @@ amount that brings it within tolerance, and leaves the keys as drawn.
 For each drawing time ``t`` (not a key time) and each group of curves tied together by
 constraints, with ``x₀`` the interpolated CVs of the group (flattened, shape (n,)):
 
+- **What does not move stays still.** A curve drawn the same at every key (a floor, a
+  ceiling, a pivot; one key is enough) is not moved: its CVs are held like the ties below.
 - **The guaranteed parts stay exact.** Each guaranteed linear part is an affine map
   ``A x = τ`` of the CVs (:meth:`~.kinds.base.Part.linear_map`) that ``x₀`` already
   satisfies; the correction is taken in the null space of the stacked ``A``,
@@ -215,12 +217,19 @@ class _Group:
                 j = curves.index(curve)
                 block[:, self.offsets[j] : self.offsets[j + 1]] += np.kron(r, m)
             rows.append(block)
+        held = np.zeros(size, dtype=bool)
+        for j, n in enumerate(curves):
+            keys = ev.rig.curves[n].keys
+            if np.all(keys == keys[0]):  # drawn the same at every key (a floor, a pivot): held still
+                rows.append(np.eye(size)[self.offsets[j] : self.offsets[j + 1]])
+                held[self.offsets[j] : self.offsets[j + 1]] = True
         if rows:
             a = np.concatenate(rows)
             _, s, vt = np.linalg.svd(a)
             rank = int(np.sum(s > RANK_TOL * s[0])) if s.size and s[0] > 0 else 0
             #: Orthonormal basis (n, f) of the CV moves that keep every guaranteed part exact.
             self.basis = np.ascontiguousarray(vt[rank:].T)
+            self.basis[held] = 0.0  # exactly still, not moved by the SVD's round-off
         else:
             self.basis = np.eye(size)
         self.free = self.basis.shape[1]

@@ -232,3 +232,11 @@ def test_resume_redraws_frames_made_without_repair(tmp_path: Path) -> None:
     assert (out / "frame_0010.svg").read_bytes() == (fresh / "frame_0010.svg").read_bytes()
     # a key's frame, which repair does not move, is the same bytes either way
     assert (out / "frame_0000.svg").read_bytes() == (fresh / "frame_0000.svg").read_bytes()
+
+
+def test_a_curve_drawn_the_same_at_every_key_is_held_still() -> None:
+    """The pendulum's ceiling is keyed three times, always the same: repair moves the bob and rod only."""
+    checked, scene = repaired("angle-distance-free.yaml")
+    assert checked.rig.curves["ceiling"].correction is None
+    assert checked.rig.curves["bob"].correction is not None
+    assert all(p.verdict in ("guaranteed", "repaired") for p in parts_of(checked).values())
