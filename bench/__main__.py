@@ -391,34 +391,7 @@ def dask_workers(film: Case, repeat: int) -> tuple[float, float] | None:
 
 def samples_commands(repeat: int) -> tuple[float, float, int]:
     """Best times of rendering every sample: one ``inbetween`` command for all, one command each (SVG)."""
-    root = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "samples")
-    scenes = sorted(os.path.join(root, n) for n in os.listdir(root) if n.endswith((".yaml", ".json")))
-    exe = shutil.which("inbetween", path=os.path.dirname(sys.executable)) or "inbetween"
-
-    def run(args: list[str]) -> None:
-        done = subprocess.run(
-            [exe, *args, "--format", "svg", "-q", "--jobs", "1", "--force"], capture_output=True
-        )
-        if done.returncode not in (0, 1):
-            raise RuntimeError(f"inbetween {' '.join(args)} exited {done.returncode}: {done.stderr!r}")
-
-    def together() -> None:
-        folder = tempfile.mkdtemp(prefix="inbetween-bench-")
-        try:
-            run([*scenes, "-o", folder])
-        finally:
-            shutil.rmtree(folder, ignore_errors=True)
-
-    def each() -> None:
-        folder = tempfile.mkdtemp(prefix="inbetween-bench-")
-        try:
-            for scene in scenes:
-                run([scene, "-o", os.path.join(folder, os.path.splitext(os.path.basename(scene))[0])])
-        finally:
-            shutil.rmtree(folder, ignore_errors=True)
-
-    one, many = side_by_side(together, each, repeat)
-    return one, many, len(scenes)
+    return many_scenes.commands(repeat, jobs=1, frames=None, fmt="svg")
 
 
 #: Target of issue 8: a YAML scene loads in at most this many times the JSON time.

@@ -58,13 +58,21 @@ def side_by_side(fns: list[Callable[[], object]], repeat: int) -> list[float]:
     return [min(t) for t in times]
 
 
-def commands(repeat: int, jobs: int = JOBS, frames: int = FRAMES) -> tuple[float, float, int]:
-    """Best times of every sample's first ``frames`` through ``inbetween --jobs N``: one command, one per scene."""
+def commands(
+    repeat: int, jobs: int = JOBS, frames: int | None = FRAMES, fmt: str | None = None
+) -> tuple[float, float, int]:
+    """Best times of every sample through ``inbetween --jobs N``: one command, one per scene.
+
+    ``frames``: each scene's first that many frames (``None``: all); ``fmt``: ``--format``
+    (``None``: the default).
+    """
     scenes = sample_paths()
     exe = shutil.which("inbetween", path=os.path.dirname(sys.executable)) or "inbetween"
 
     def run(args: list[str]) -> None:
-        more = ["-q", "--jobs", str(jobs), "--frames", f"0:{frames - 1}", "--force"]
+        more = ["-q", "--jobs", str(jobs), "--force"]
+        more += ["--frames", f"0:{frames - 1}"] if frames is not None else []
+        more += ["--format", fmt] if fmt is not None else []
         done = subprocess.run([exe, *args, *more], capture_output=True)
         if done.returncode not in (0, 1):
             raise RuntimeError(f"inbetween {' '.join(args)} exited {done.returncode}: {done.stderr!r}")

@@ -151,6 +151,21 @@ def _table(report: Any) -> list[str]:
     return lines
 
 
+def _view_option(view: str) -> tuple[float, float]:
+    """``--view AZ,EL``: azimuth and elevation in degrees (the elevation strictly within ±90)."""
+    try:
+        az, el = (float(v) for v in view.split(","))
+    except ValueError:
+        raise click.BadParameter(
+            f"{view!r}: expected AZ,EL in degrees, e.g. 35,25", param_hint="--view"
+        ) from None
+    if not (abs(az) <= 3600 and -90 < el < 90):
+        raise click.BadParameter(
+            f"{view!r}: the elevation lies strictly between -90 and 90", param_hint="--view"
+        )
+    return az, el
+
+
 def _limits(items: tuple[str, ...]) -> Any:
     from .limits import DEFAULT
 
@@ -964,16 +979,7 @@ def sweep(
         raise click.BadParameter(
             f"{out_file!r}: expected a name ending in {', '.join(mesh.FORMATS)}", param_hint="-o"
         )
-    try:
-        az, el = (float(v) for v in view.split(","))
-    except ValueError:
-        raise click.BadParameter(
-            f"{view!r}: expected AZ,EL in degrees, e.g. 35,25", param_hint="--view"
-        ) from None
-    if not (abs(az) <= 3600 and -90 < el < 90):
-        raise click.BadParameter(
-            f"{view!r}: the elevation lies strictly between -90 and 90", param_hint="--view"
-        )
+    az, el = _view_option(view)
     names = None
     if curves is not None:
         names = [c.strip() for c in curves.split(",")]
@@ -1065,16 +1071,7 @@ def surfaces_command(
     from .surface import frames as animated
 
     first, last = _frames_option(frames)
-    try:
-        az, el = (float(v) for v in view.split(","))
-    except ValueError:
-        raise click.BadParameter(
-            f"{view!r}: expected AZ,EL in degrees, e.g. 35,25", param_hint="--view"
-        ) from None
-    if not (abs(az) <= 3600 and -90 < el < 90):
-        raise click.BadParameter(
-            f"{view!r}: the elevation lies strictly between -90 and 90", param_hint="--view"
-        )
+    az, el = _view_option(view)
     try:
         loaded = read_scene(scene)
         result = animated.build(loaded, "." + fmt, samples, first, last, (az, el) if preview else None)
