@@ -66,7 +66,11 @@ def test_demo_installs_what_rendering_needs_and_test_adds_the_tools() -> None:
     assert {"dev", "video", "mesh", "fast"} <= set(
         extras.split(",")
     )  # the tests of every optional format run
-    assert test[-1] == ".venv/bin/python -m pytest"
+    assert test[-1] == SUITE
+
+
+#: The suite as `make test` runs it: two processes (pytest-xdist, in the dev extra), a file each.
+SUITE = ".venv/bin/python -m pytest -n 2 --dist loadfile"
 
 
 def test_bench_takes_its_options_through_make() -> None:
@@ -81,6 +85,6 @@ def test_ci_runs_check_and_test_and_the_suite_once() -> None:
     goals = make.split()[1:]
     assert set(goals) == {"check", "test"}
     commands = dry_run(*goals)
-    assert commands.count(".venv/bin/python -m pytest") == 1
+    assert commands.count(SUITE) == 1
     for step in ("ruff check .", "ruff format --check .", "inbetween schema", "tools.samples --check"):
         assert any(step in line for line in commands), step
