@@ -244,15 +244,22 @@ def test_the_volume_range_is_exact_between_frames(track: Track) -> None:
     keys = np.array([patches.pod_grid(30, 30), patches.pod_grid(50, 45, (3, 1, 2)), patches.pod_grid(35, 20)])
     basis = compile_surfaces_basis()
     low, low_t, high, high_t = measure.volume_range(basis, track, keys, 0.0, 36.0)
-    dense = np.linspace(0.0, 36.0, 3601)
-    flat = trajectory.interpolate(track, keys.reshape(3, -1), dense).reshape(-1, 4, 12, 3)
-    sampled = np.array([abs(measure.signed_volume(basis, g)) for g in flat])
-    assert sampled.max() <= high * (1 + 1e-12) and high - sampled.max() < 1e-5 * high
-    assert sampled.min() >= low * (1 - 1e-12) and sampled.min() - low < 1e-5 * low
+
+    def volumes(times: np.ndarray) -> np.ndarray:
+        flat = trajectory.interpolate(track, keys.reshape(3, -1), times).reshape(-1, 4, 12, 3)
+        return np.array([abs(measure.signed_volume(basis, g)) for g in flat])
+
+    # every 0.1, then every 0.001 around the largest and the least of those
+    dense = np.linspace(0.0, 36.0, 361)
+    sampled = volumes(dense)
+    near = [dense[max(i - 1, 0)] for i in (int(np.argmax(sampled)), int(np.argmin(sampled)))]
+    fine = [volumes(np.linspace(t, min(t + 0.2, 36.0), 201)) for t in near]
+    assert max(sampled.max(), fine[0].max()) <= high * (1 + 1e-12) and high - fine[0].max() < 1e-5 * high
+    assert min(sampled.min(), fine[1].min()) >= low * (1 - 1e-12) and fine[1].min() - low < 1e-5 * low
     at = trajectory.interpolate(track, keys.reshape(3, -1), np.array([high_t, low_t])).reshape(-1, 4, 12, 3)
     assert abs(measure.signed_volume(basis, at[0])) == pytest.approx(high, rel=1e-12)
     assert abs(measure.signed_volume(basis, at[1])) == pytest.approx(low, rel=1e-12)
-    frames_only = sampled[::100]  # the whole frames 0..36
+    frames_only = sampled[::10]  # the whole frames 0..36
     assert high > frames_only.max() or high_t in np.arange(37.0)
 
 
