@@ -4,8 +4,8 @@ Residual: the minimum distance between the curves, in px, at exact closest point
 each curve is sampled at :data:`CONTACT_SAMPLES` parameters per segment, the
 :data:`CANDIDATES` closest sampled pairs are refined by Newton's method on the squared
 distance ``f(u, v) = |a(u) − b(v)|²`` with the curves' exact first and second
-derivatives (:data:`NEWTON_STEPS` steps, each kept only when it lowers ``f``, the
-parameters kept inside the curves' ranges), and the smallest is the distance. With
+derivatives (at most :data:`NEWTON_STEPS` steps, each kept only when it lowers ``f``,
+until a step is below :data:`STEP_DONE`, the parameters kept inside the curves' ranges), and the smallest is the distance. With
 ``tangent: true`` a second part measures the angle, in degrees, between the two
 tangents at those closest points (as lines: 0 and 180° are both tangent).
 
@@ -38,30 +38,33 @@ CANDIDATES = 4
 NEWTON_STEPS = 12
 
 
-def _eval(basis: CurveBasis, cvs: Array, u: float) -> tuple[Array, Array, Array]:
-    """Point, first and second derivative of a curve at ``u``; each shape (dim,)."""
-    uu = np.array([u])
-    p, d1, d2 = (basis.at(uu, k)[0] @ cvs for k in (0, 1, 2))
-    return p, d1, d2
+#: A Newton step in ``u`` and ``v`` below this has converged (parameters are ``O(segments)``).
+STEP_DONE = 1e-13
+#: Binomial coefficients ``C(q, i)`` by degree ``q`` (up to 16).
+_BINOMIAL = [np.array([comb(q, i) for i in range(q + 1)], dtype=np.float64) for q in range(17)]
+#: Times searched at once (bounds memory: ``BATCH × samples_a × samples_b`` distances).
+BATCH = 32
 
 
 class _Pieces:
-    """One curve at one time as Bézier pieces, evaluated at many parameters at once.
+    """One curve at ``m`` times as Bézier pieces, evaluated at a few parameters per time at once.
 
-    Hand-written because the closest-point search evaluates a few points at a time,
-    dozens of times per time measured (and ``--repair`` measures often): building a
-    basis row per point (:meth:`~inbetween_cli.geom.basis.CurveBasis.at`) cost 0.5 ms
-    each, 97 % of a repaired contact's time; the exact Bézier pieces
+    Hand-written because the closest-point search evaluates a few points per time,
+    dozens of times (and ``--repair`` measures often): a basis row per point
+    (:meth:`~inbetween_cli.geom.basis.CurveBasis.at`) cost 0.5 ms each, 97 % of a
+    repaired contact's time; the exact Bézier pieces
     (:attr:`~inbetween_cli.geom.basis.CurveBasis.bezier_pieces`) and Bernstein
-    polynomials give the same points and derivatives for a few microseconds.
+    polynomials give the same points and derivatives, for every time at once.
     """
 
     def __init__(self, basis: CurveBasis, cvs: Array) -> None:
         d, segs = basis.degree, basis.segments
-        self.closed, self.segs, self.d = basis.closed, segs, d
-        ctrl = (basis.bezier_pieces @ cvs).reshape(segs, d + 1, -1)
+        self.closed, self.segs = basis.closed, segs
+        m = cvs.shape[0]
+        ctrl = np.einsum("rn,mnd->mrd", basis.bezier_pieces, cvs).reshape(m, segs, d + 1, -1)
         #: Bézier CVs of each piece and of its first and second derivatives (hodographs).
-        self.ctrl = (ctrl, d * np.diff(ctrl, axis=1), d * (d - 1) * np.diff(ctrl, n=2, axis=1))
+        self.ctrl = (ctrl, d * np.diff(ctrl, axis=2), d * (d - 1) * np.diff(ctrl, n=2, axis=2))
+        self.rows = np.arange(m)[:, None]
 
     def clamp(self, u: Array) -> Array:
         """Parameters kept inside the curve: wrapped when closed, clipped when open."""
@@ -69,46 +72,66 @@ class _Pieces:
         return np.mod(u, top) if self.closed else np.clip(u, 0.0, top)
 
     def at(self, u: Array, order: int) -> Array:
-        """The ``order``-th derivative (0, 1, 2) at global parameters ``u`` (m,); shape (m, dim)."""
+        """The ``order``-th derivative (0, 1, 2) at global parameters ``u`` (m, k); shape (m, k, dim)."""
+        return self.jet(u, order + 1)[order]
+
+    def jet(self, u: Array, orders: int = 3) -> list[Array]:
+        """The point and derivatives up to order ``orders − 1`` at ``u`` (m, k); each (m, k, dim)."""
         seg = np.minimum(np.floor(u).astype(np.int64), self.segs - 1)
-        s = (u - seg)[:, None]
-        ctrl = self.ctrl[order][seg]  # (m, k + 1, dim), k = d - order
-        k = ctrl.shape[1] - 1
-        if k < 0:
-            return np.zeros((u.shape[0], ctrl.shape[2]))
-        j = np.arange(k + 1)
-        weights = np.array([comb(k, i) for i in j]) * s**j * (1.0 - s) ** (k - j)  # (m, k + 1)
-        return np.einsum("mj,mjd->md", weights, ctrl)
+        s = (u - seg)[..., None]
+        out = []
+        for order in range(orders):
+            ctrl = self.ctrl[order][self.rows, seg]  # (m, k, q + 1, dim), q = d - order
+            q = ctrl.shape[2] - 1
+            if q < 0:
+                out.append(np.zeros((*u.shape, ctrl.shape[3])))
+                continue
+            j = np.arange(q + 1)
+            weights = _BINOMIAL[q][: q + 1] * s**j * (1.0 - s) ** (q - j)  # (m, k, q + 1)
+            out.append(np.einsum("mkj,mkjd->mkd", weights, ctrl))
+        return out
 
 
-def closest(ba: CurveBasis, ca: Array, bb: CurveBasis, cb: Array) -> tuple[float, float, float]:
-    """The closest points of two curves: ``(distance, u, v)``.
+def closest_many(ba: CurveBasis, ca: Array, bb: CurveBasis, cb: Array) -> tuple[Array, Array, Array]:
+    """The closest points of two curves at each of ``m`` times: ``(distance, u, v)``, each (m,).
 
     Parameters
     ----------
     ba, bb : CurveBasis
-    ca, cb : ndarray, shape (n, dim)
-        The curves' CVs at one time.
+    ca, cb : ndarray, shape (m, n, dim)
+        The curves' CVs at each time.
     """
+    out = [_closest_batch(ba, ca[k : k + BATCH], bb, cb[k : k + BATCH]) for k in range(0, ca.shape[0], BATCH)]
+    if not out:
+        return np.zeros(0), np.zeros(0), np.zeros(0)
+    return tuple(np.concatenate(x) for x in zip(*out, strict=True))  # type: ignore[return-value]
+
+
+def _closest_batch(ba: CurveBasis, ca: Array, bb: CurveBasis, cb: Array) -> tuple[Array, Array, Array]:
+    """:func:`closest_many` on one batch of times."""
+    m = ca.shape[0]
     pa_, pb_ = _Pieces(ba, ca), _Pieces(bb, cb)
     ua = np.linspace(0.0, ba.segments, ba.segments * CONTACT_SAMPLES + 1)
     ub = np.linspace(0.0, bb.segments, bb.segments * CONTACT_SAMPLES + 1)
-    pa, pb = pa_.at(ua, 0), pb_.at(ub, 0)
-    d2 = np.sum((pa[:, None, :] - pb[None, :, :]) ** 2, axis=2)
-    flat = np.argsort(d2, axis=None, kind="stable")[:CANDIDATES]
-    i, j = np.divmod(flat, d2.shape[1])
-    u, v, f = ua[i], ub[j], d2[i, j]
-    alive = np.ones(u.shape[0], dtype=bool)
+    pa, pb = (
+        pa_.at(np.broadcast_to(ua, (m, ua.shape[0])), 0),
+        pb_.at(np.broadcast_to(ub, (m, ub.shape[0])), 0),
+    )
+    d2 = np.sum((pa[:, :, None, :] - pb[:, None, :, :]) ** 2, axis=3).reshape(m, -1)
+    flat = np.argsort(d2, axis=1, kind="stable")[:, :CANDIDATES]  # (m, C), ranked
+    i, j = np.divmod(flat, ub.shape[0])
+    u, v, f = ua[i], ub[j], np.take_along_axis(d2, flat, axis=1)
+    alive = np.ones(u.shape, dtype=bool)
     for _ in range(NEWTON_STEPS):  # every candidate at once; each stops at its first step that does not help
         if not alive.any():
             break
-        a0, a1, a2 = (pa_.at(u, k) for k in (0, 1, 2))
-        b0, b1, b2 = (pb_.at(v, k) for k in (0, 1, 2))
+        a0, a1, a2 = pa_.jet(u)
+        b0, b1, b2 = pb_.jet(v)
         g = a0 - b0
-        gu, gv = 2 * np.sum(g * a1, axis=1), -2 * np.sum(g * b1, axis=1)
-        huu = 2 * (np.sum(a1 * a1, axis=1) + np.sum(g * a2, axis=1))
-        huv = -2 * np.sum(a1 * b1, axis=1)
-        hvv = 2 * (np.sum(b1 * b1, axis=1) - np.sum(g * b2, axis=1))
+        gu, gv = 2 * np.sum(g * a1, axis=2), -2 * np.sum(g * b1, axis=2)
+        huu = 2 * (np.sum(a1 * a1, axis=2) + np.sum(g * a2, axis=2))
+        huv = -2 * np.sum(a1 * b1, axis=2)
+        hvv = 2 * (np.sum(b1 * b1, axis=2) - np.sum(g * b2, axis=2))
         det = huu * hvv - huv * huv
         with np.errstate(divide="ignore", invalid="ignore"):
             su = (hvv * gu - huv * gv) / det
@@ -116,12 +139,19 @@ def closest(ba: CurveBasis, ca: Array, bb: CurveBasis, cb: Array) -> tuple[float
         ok = alive & (det != 0) & np.isfinite(su) & np.isfinite(sv)
         nu = pa_.clamp(np.where(ok, u - su, u))
         nv = pb_.clamp(np.where(ok, v - sv, v))
-        nf = np.sum((pa_.at(nu, 0) - pb_.at(nv, 0)) ** 2, axis=1)
+        nf = np.sum((pa_.at(nu, 0) - pb_.at(nv, 0)) ** 2, axis=2)
         better = ok & (nf < f)
         u, v, f = np.where(better, nu, u), np.where(better, nv, v), np.where(better, nf, f)
-        alive = better
-    best = int(np.argmin(f))  # the first among equals, as the candidates were ranked
-    return float(np.sqrt(f[best])), float(u[best]), float(v[best])
+        alive = better & (np.maximum(np.abs(su), np.abs(sv)) > STEP_DONE)  # a step this small: converged
+    best = np.argmin(f, axis=1)[:, None]  # the first among equals, as the candidates were ranked
+    pick = lambda x: np.take_along_axis(x, best, axis=1)[:, 0]  # noqa: E731
+    return np.sqrt(pick(f)), pick(u), pick(v)
+
+
+def closest(ba: CurveBasis, ca: Array, bb: CurveBasis, cb: Array) -> tuple[float, float, float]:
+    """The closest points of two curves at one time, ``ca`` and ``cb`` (n, dim): ``(distance, u, v)``."""
+    d, u, v = closest_many(ba, ca[None], bb, cb[None])
+    return float(d[0]), float(u[0]), float(v[0])
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -149,15 +179,14 @@ class ContactPart(Part[NoParams]):
         """Nothing is inferred."""
         return NoParams()
 
-    def closest_at(self, ev: Evaluator, idx: slice | Array) -> list[tuple[float, float, float]]:
-        """``(distance, u, v)`` at each time of ``idx``."""
+    def closest_at(self, ev: Evaluator, idx: slice | Array) -> tuple[Array, Array, Array]:
+        """``(distance, u, v)`` at each time of ``idx``; each shape (m,)."""
         ra, rb = ev.rig.curves[self.a], ev.rig.curves[self.b]
-        ca, cb = ev.cvs_at(self.a, idx), ev.cvs_at(self.b, idx)
-        return [closest(ra.basis, ca[i], rb.basis, cb[i]) for i in range(ca.shape[0])]
+        return closest_many(ra.basis, ev.cvs_at(self.a, idx), rb.basis, ev.cvs_at(self.b, idx))
 
     def residual(self, ev: Evaluator, idx: slice | Array, params: NoParams) -> Array:
         """The minimum distance at each time; shape (m,)."""
-        return np.array([d for d, _, _ in self.closest_at(ev, idx)], dtype=np.float64)
+        return self.closest_at(ev, idx)[0]
 
     def repair_residual(self, ev: Evaluator, idx: slice | Array, params: NoParams) -> Array:
         """``a(u) − b(v)`` at the first row's closest points ``(u, v)``, held for every row; (m, dim).
@@ -214,17 +243,13 @@ class ContactTangentPart(ContactPart):
         """The angle between the tangents at the closest points, as lines (0..90°); shape (m,)."""
         ra, rb = ev.rig.curves[self.a], ev.rig.curves[self.b]
         ca, cb = ev.cvs_at(self.a, idx), ev.cvs_at(self.b, idx)
-        out = np.empty(ca.shape[0])
-        for i, (_, u, v) in enumerate(self.closest_at(ev, idx)):
-            da = _eval(ra.basis, ca[i], u)[1][:2]
-            db = _eval(rb.basis, cb[i], v)[1][:2]
-            na, nb = float(np.linalg.norm(da)), float(np.linalg.norm(db))
-            if na == 0 or nb == 0:
-                out[i] = np.nan
-                continue
-            cos = abs(float(da @ db)) / (na * nb)
-            out[i] = float(np.degrees(np.arccos(min(cos, 1.0))))
-        return out
+        _, u, v = self.closest_at(ev, idx)
+        da = _Pieces(ra.basis, ca).at(u[:, None], 1)[:, 0, :2]
+        db = _Pieces(rb.basis, cb).at(v[:, None], 1)[:, 0, :2]
+        na, nb = np.linalg.norm(da, axis=1), np.linalg.norm(db, axis=1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            cos = np.abs(np.sum(da * db, axis=1)) / (na * nb)
+        return np.where((na == 0) | (nb == 0), np.nan, np.degrees(np.arccos(np.minimum(cos, 1.0))))
 
 
 register(ContactPart)
