@@ -148,10 +148,21 @@ def _closest_batch(ba: CurveBasis, ca: Array, bb: CurveBasis, cb: Array) -> tupl
     return np.sqrt(pick(f)), pick(u), pick(v)
 
 
+#: The last single-time search: ``--repair`` asks for the same CVs twice in a row (a step's
+#: trial, then the next step's base), and a search costs about 10 ms.
+_LAST: dict[tuple[CurveBasis, CurveBasis, bytes, bytes], tuple[float, float, float]] = {}
+
+
 def closest(ba: CurveBasis, ca: Array, bb: CurveBasis, cb: Array) -> tuple[float, float, float]:
     """The closest points of two curves at one time, ``ca`` and ``cb`` (n, dim): ``(distance, u, v)``."""
-    d, u, v = closest_many(ba, ca[None], bb, cb[None])
-    return float(d[0]), float(u[0]), float(v[0])
+    key = (ba, bb, np.ascontiguousarray(ca).tobytes(), np.ascontiguousarray(cb).tobytes())
+    found = _LAST.get(key)
+    if found is None:
+        d, u, v = closest_many(ba, ca[None], bb, cb[None])
+        found = float(d[0]), float(u[0]), float(v[0])
+        _LAST.clear()
+        _LAST[key] = found
+    return found
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -182,7 +193,11 @@ class ContactPart(Part[NoParams]):
     def closest_at(self, ev: Evaluator, idx: slice | Array) -> tuple[Array, Array, Array]:
         """``(distance, u, v)`` at each time of ``idx``; each shape (m,)."""
         ra, rb = ev.rig.curves[self.a], ev.rig.curves[self.b]
-        return closest_many(ra.basis, ev.cvs_at(self.a, idx), rb.basis, ev.cvs_at(self.b, idx))
+        ca, cb = ev.cvs_at(self.a, idx), ev.cvs_at(self.b, idx)
+        if ca.shape[0] == 1:
+            d, u, v = closest(ra.basis, ca[0], rb.basis, cb[0])
+            return np.array([d]), np.array([u]), np.array([v])
+        return closest_many(ra.basis, ca, rb.basis, cb)
 
     def residual(self, ev: Evaluator, idx: slice | Array, params: NoParams) -> Array:
         """The minimum distance at each time; shape (m,)."""
