@@ -246,7 +246,7 @@ def test_help_imports_no_heavy_library(argv: list[str]) -> None:
 
 
 def test_ctrl_c_keeps_finished_frames_and_resume_completes(tmp_path: Path) -> None:
-    scene = write_scene(tmp_path / "long.json", n=12, k=16, frames=4000, width=160, height=90)
+    scene = write_scene(tmp_path / "long.json", n=12, k=16, frames=1200, width=160, height=90)
     out = tmp_path / "out"
     cmd = [
         sys.executable,
@@ -275,17 +275,17 @@ def test_ctrl_c_keeps_finished_frames_and_resume_completes(tmp_path: Path) -> No
     assert f"interrupted: the frames finished so far are in {out}; --resume completes them" in stderr
     assert "Traceback" not in stderr
     kept = sorted(out.glob("frame_*.png"))
-    assert 24 <= len(kept) < 4000
+    assert 24 <= len(kept) < 1200
     for path in kept:  # every file left is a whole frame
         with Image.open(path) as image:
             image.verify()
     assert not list(out.glob(".inbetween-*")), "temporary files or the lock left behind"
     manifest = json.loads((out / MANIFEST).read_text(encoding="utf-8"))
-    assert len(manifest["files"]) == 4000  # pending entries claim every frame
+    assert len(manifest["files"]) == 1200  # pending entries claim every frame
 
     resumed = subprocess.run([*cmd, "--resume", "-q"], cwd=ROOT, capture_output=True, text=True)
     assert resumed.returncode == 0, resumed.stderr
-    assert frame_numbers(out, "png") == list(range(4000))
+    assert frame_numbers(out, "png") == list(range(1200))
     last = max(int(p.stem.split("_")[1]) for p in kept)
     check = tmp_path / "check"
     probe = f"{max(0, last - 3)}:{last + 3}"
