@@ -217,21 +217,21 @@ class _Group:
                 j = curves.index(curve)
                 block[:, self.offsets[j] : self.offsets[j + 1]] += np.kron(r, m)
             rows.append(block)
-        held = np.zeros(size, dtype=bool)
+        # a curve drawn the same at every key (a floor, a pivot) is held still: its CVs are
+        # no variables at all, and the ties on them constrain the others
+        moves = np.ones(size, dtype=bool)
         for j, n in enumerate(curves):
             keys = ev.rig.curves[n].keys
-            if np.all(keys == keys[0]):  # drawn the same at every key (a floor, a pivot): held still
-                rows.append(np.eye(size)[self.offsets[j] : self.offsets[j + 1]])
-                held[self.offsets[j] : self.offsets[j + 1]] = True
+            if np.all(keys == keys[0]):
+                moves[self.offsets[j] : self.offsets[j + 1]] = False
+        inner = np.eye(int(moves.sum()))
         if rows:
-            a = np.concatenate(rows)
-            _, s, vt = np.linalg.svd(a)
+            _, s, vt = np.linalg.svd(np.concatenate(rows)[:, moves])
             rank = int(np.sum(s > RANK_TOL * s[0])) if s.size and s[0] > 0 else 0
-            #: Orthonormal basis (n, f) of the CV moves that keep every guaranteed part exact.
-            self.basis = np.ascontiguousarray(vt[rank:].T)
-            self.basis[held] = 0.0  # exactly still, not moved by the SVD's round-off
-        else:
-            self.basis = np.eye(size)
+            inner = vt[rank:].T
+        #: Orthonormal basis (n, f) of the CV moves that keep every guaranteed part exact.
+        self.basis = np.zeros((size, inner.shape[1]))
+        self.basis[moves] = inner
         self.free = self.basis.shape[1]
         keys = np.concatenate([ev.rig.curves[n].keys.reshape(-1) for n in curves])
         self.scale = max(float(np.ptp(keys)) if keys.size else 0.0, 1.0)
@@ -310,12 +310,11 @@ class _Group:
             return z, self._why(r0, "the guaranteed constraints leave its curves no freedom")
         n = self.basis
         h = DIFF_STEP * self.scale
-        r = self.residuals(t, (x0 + n @ z)[None])[0]
         for _ in range(MAX_STEPS):
-            active |= r > goal
             x = x0 + n @ z
             vs = self.measure(t, np.concatenate([x[None], x + h * n.T, x - h * n.T]))
-            r = np.array([np.linalg.norm(v[0]) for v in vs])
+            r = np.array([np.linalg.norm(v[0]) for v in vs])  # the first row is x itself
+            active |= r > goal
             jac, want = self.linearise(vs, z, active, goal, h)
             pinv = np.linalg.pinv(jac, rcond=RANK_TOL)
             reach = pinv @ (want - jac @ z)  # the least move onto the linearised goals
